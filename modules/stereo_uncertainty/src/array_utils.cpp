@@ -1,0 +1,87 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "precomp.hpp"
+#include "array_utils.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+static String describe(const Mat& m)
+{
+    return format("%dx%d with %d channel(s) of depth %s", m.rows, m.cols, m.channels(), depthToString(m.depth()));
+}
+
+Mat toPointMatrix(InputArray points, int dims, const char* what)
+{
+    if (points.empty())
+        return Mat(0, dims, CV_64F);
+    Mat m = points.getMat();
+    if (m.depth() != CV_32F && m.depth() != CV_64F)
+        CV_Error(Error::StsBadSize, format("%s must be CV_32F or CV_64F, got %s", what, describe(m).c_str()));
+    Mat out;
+    if (m.channels() == 1 && m.cols == dims && m.dims == 2)
+        m.convertTo(out, CV_64F);
+    else if (m.channels() == dims && (m.cols == 1 || m.rows == 1))
+        m.reshape(1, (int)m.total()).convertTo(out, CV_64F);
+    else
+        CV_Error(Error::StsBadSize, format("%s must be an Nx%d 1-channel or Nx1/1xN %d-channel array, got %s",
+                                           what, dims, dims, describe(m).c_str()));
+    return out.isContinuous() ? out : out.clone();
+}
+
+Mat toColumnVector(InputArray v, const char* what)
+{
+    if (v.empty())
+        return Mat(0, 1, CV_64F);
+    Mat m = v.getMat();
+    if (m.channels() != 1 || m.dims != 2 || (m.rows != 1 && m.cols != 1))
+        CV_Error(Error::StsBadSize, format("%s must be a 1-channel row or column vector, got %s", what,
+                                           describe(m).c_str()));
+    Mat out;
+    m.reshape(1, (int)m.total()).convertTo(out, CV_64F);
+    return out;
+}
+
+Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
+{
+    if (A.empty())
+        CV_Error(Error::StsBadArg, format("%s must be a symmetric positive %s %dx%d matrix, got an empty one", what,
+                                          definite ? "definite" : "semi-definite", n, n));
+    Mat m = A.getMat();
+    if (m.channels() != 1 || m.rows != n || m.cols != n)
+        CV_Error(Error::StsBadArg, format("%s must be a symmetric positive %s %dx%d matrix, got %s", what,
+                                          definite ? "definite" : "semi-definite", n, n, describe(m).c_str()));
+    Mat c;
+    m.convertTo(c, CV_64F);
+    double scale = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+        {
+            const double a = c.at<double>(i, j);
+            if (!std::isfinite(a))
+                CV_Error(Error::StsBadArg, format("%s must be finite, entry (%d,%d) is %g", what, i, j, a));
+            scale = std::max(scale, std::abs(a));
+        }
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j)
+            if (std::abs(c.at<double>(i, j) - c.at<double>(j, i)) > 1e-9 * scale)
+                CV_Error(Error::StsBadArg, format("%s must be symmetric, entries (%d,%d)=%g and (%d,%d)=%g differ", what,
+                                                  i, j, c.at<double>(i, j), j, i, c.at<double>(j, i)));
+    Mat sym = 0.5 * (c + c.t());
+    Eigen::MatrixXd e(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            e(i, j) = sym.at<double>(i, j);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(e, Eigen::EigenvaluesOnly);
+    const double minEig = n > 0 ? es.eigenvalues()(0) : 0.0;
+    const double tol = 1e-12 * std::max(scale, std::numeric_limits<double>::min());
+    if (definite ? !(minEig > tol) : !(minEig >= -tol * n))
+        CV_Error(Error::StsBadArg, format("%s must be positive %s, its smallest eigenvalue is %g", what,
+                                          definite ? "definite" : "semi-definite", minEig));
+    return sym;
+}
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv

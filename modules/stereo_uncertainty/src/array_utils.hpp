@@ -1,0 +1,32 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// Internal helpers shared by the implementation files: argument conversion and checks.
+#ifndef OPENCV_STEREO_UNCERTAINTY_ARRAY_UTILS_HPP
+#define OPENCV_STEREO_UNCERTAINTY_ARRAY_UTILS_HPP
+
+#include "opencv2/core.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+/** Converts an array of points to an N x dims CV_64F matrix (continuous). Accepts N x dims 1-channel,
+N x 1 / 1 x N dims-channel (e.g. vector<Point3d>), of depth CV_32F or CV_64F; an empty input gives 0 rows.
+Throws StsBadSize naming `what` otherwise. */
+Mat toPointMatrix(InputArray points, int dims, const char* what);
+
+/** Converts a 1-channel vector (row, column, or vector<double>) to an n x 1 CV_64F matrix; throws StsBadSize
+naming `what` when it is not a vector. */
+Mat toColumnVector(InputArray v, const char* what);
+
+/** Checks that A is an n x n finite symmetric (to 1e-9 relative) positive semi-definite matrix (positive
+definite if `definite`), converting it to CV_64F. Throws StsBadArg naming `what`, the expectation and what was
+received. */
+Mat checkCovariance(InputArray A, int n, const char* what, bool definite);
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_ARRAY_UTILS_HPP

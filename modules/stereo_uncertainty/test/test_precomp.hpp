@@ -1,0 +1,79 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The same test sources build two ways: against OpenCV's opencv_ts (inside an OpenCV source build with
+// this module in OPENCV_EXTRA_MODULES_PATH) and against plain GoogleTest (the standalone build, which
+// defines STEREO_UNCERTAINTY_STANDALONE; Debian ships no opencv_ts). Only plain GoogleTest macros are used.
+#ifndef OPENCV_STEREO_UNCERTAINTY_TEST_PRECOMP_HPP
+#define OPENCV_STEREO_UNCERTAINTY_TEST_PRECOMP_HPP
+
+#ifdef STEREO_UNCERTAINTY_STANDALONE
+#include <gtest/gtest.h>
+#include "opencv2/core.hpp"
+namespace opencv_test {
+using namespace cv;
+}
+#else
+#include "opencv2/ts.hpp"
+#endif
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "opencv2/calib3d.hpp"
+#include "opencv2/stereo_uncertainty.hpp"
+
+namespace opencv_test {
+namespace su_test {
+
+/** Central finite differences of f: R^n -> R^m at x (n x 1 CV_64F), as an m x n CV_64F matrix.
+f(const Mat& x, Mat& y) fills y (m x 1 CV_64F) and returns false where f is not defined. The step of
+component j is step * max(1, |x_j|); the truncation error of a central difference is O(step^2). */
+template <class F>
+cv::Mat numericJacobian(F f, const cv::Mat& x, double step = 1e-6)
+{
+    CV_Assert(x.type() == CV_64F && x.cols == 1);
+    cv::Mat y0;
+    CV_Assert(f(x, y0));
+    cv::Mat J(y0.rows, x.rows, CV_64F);
+    for (int j = 0; j < x.rows; ++j)
+    {
+        const double h = step * std::max(1.0, std::abs(x.at<double>(j)));
+        cv::Mat xp = x.clone(), xm = x.clone(), yp, ym;
+        xp.at<double>(j) += h;
+        xm.at<double>(j) -= h;
+        CV_Assert(f(xp, yp) && f(xm, ym));
+        cv::Mat col = (yp - ym) / (2 * h);
+        col.copyTo(J.col(j));
+    }
+    return J;
+}
+
+/** Every entry of analytic within absTol + relTol * (largest |entry| of numeric's row) of numeric.
+Scaling by the row keeps the check meaningful for rows of very different magnitude (pixels vs rays). */
+inline ::testing::AssertionResult jacobianNear(const cv::Mat& analytic, const cv::Mat& numeric,
+                                               double relTol, double absTol = 1e-12)
+{
+    if (analytic.size() != numeric.size())
+        return ::testing::AssertionFailure() << "size " << analytic.size() << " vs " << numeric.size();
+    for (int r = 0; r < analytic.rows; ++r)
+    {
+        double rowMax = 0;
+        for (int c = 0; c < analytic.cols; ++c)
+            rowMax = std::max(rowMax, std::abs(numeric.at<double>(r, c)));
+        for (int c = 0; c < analytic.cols; ++c)
+        {
+            const double a = analytic.at<double>(r, c), n = numeric.at<double>(r, c);
+            if (!(std::abs(a - n) <= absTol + relTol * rowMax))
+                return ::testing::AssertionFailure() << "entry (" << r << "," << c << "): analytic " << a
+                                                     << " numeric " << n << " (row max " << rowMax << ")";
+        }
+    }
+    return ::testing::AssertionSuccess();
+}
+
+}  // namespace su_test
+}  // namespace opencv_test
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_TEST_PRECOMP_HPP

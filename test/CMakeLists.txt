@@ -1,0 +1,10 @@
+# End-to-end tests: the tool and the samples run as a user would, on files. Each test/e2e_*.sh gets
+# the tool's path, the repository root and a scratch directory of its own.
+file(GLOB _su_e2e CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e_*.sh)
+foreach(_script ${_su_e2e})
+  get_filename_component(_name ${_script} NAME_WE)
+  add_test(NAME ${_name}
+    COMMAND bash ${_script} $<TARGET_FILE:stereo_uncertainty_tool> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/${_name}.work)
+  set_tests_properties(${_name} PROPERTIES LABELS e2e TIMEOUT 600)
+endforeach()

@@ -82,6 +82,36 @@ Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
     return sym;
 }
 
+Mat expandImagePointCov(InputArray cov, int numViews, const char* what)
+{
+    const int n = 2 * numViews;
+    if (cov.empty())
+        return Mat::eye(n, n, CV_64F);
+    const Mat m = cov.getMat();
+    if (m.channels() == 1 && m.rows == 1 && m.cols == 1)
+    {
+        Mat var;
+        m.convertTo(var, CV_64F);
+        const double v = var.at<double>(0);
+        if (!(std::isfinite(v) && v > 0))
+            CV_Error(Error::StsBadArg, format("%s given as 1x1 must be a positive finite variance sigma_p^2, got %g", what, v));
+        return Mat::eye(n, n, CV_64F) * v;
+    }
+    if (m.channels() == 1 && m.rows == n && m.cols == 2 && n != 2)
+    {
+        Mat blocks;
+        m.convertTo(blocks, CV_64F);
+        Mat full = Mat::zeros(n, n, CV_64F);
+        for (int i = 0; i < numViews; ++i)
+            blocks.rowRange(2 * i, 2 * i + 2).copyTo(full(Rect(2 * i, 2 * i, 2, 2)));
+        return checkCovariance(full, n, what, true);
+    }
+    if (m.channels() == 1 && m.rows == n && m.cols == n)
+        return checkCovariance(m, n, what, true);
+    CV_Error(Error::StsBadArg, format("%s must be empty, 1x1 (sigma_p^2), %dx2 (per-view 2x2 blocks) or %dx%d, got %s",
+                                      what, n, n, n, describe(m).c_str()));
+}
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

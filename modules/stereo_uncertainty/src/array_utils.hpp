@@ -25,6 +25,11 @@ definite if `definite`), converting it to CV_64F. Throws StsBadArg naming `what`
 received. */
 Mat checkCovariance(InputArray A, int n, const char* what, bool definite);
 
+/** The image-point covariance Sigma_p of one world point seen in `numViews` views, 2N x 2N CV_64F, from any
+of the accepted forms: empty (identity), 1x1 (sigma_p^2 I), 2N x 2 (per-view 2x2 blocks stacked, views
+independent) or 2N x 2N. Checked symmetric positive definite; errors name `what`. */
+Mat expandImagePointCov(InputArray cov, int numViews, const char* what);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -18,6 +18,8 @@ using namespace cv;
 #endif
 
 #include <cmath>
+#include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 

@@ -1,0 +1,345 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "test_precomp.hpp"
+
+namespace opencv_test {
+namespace {
+
+using namespace cv::stereo_uncertainty;
+
+// Noise-free points must come back to this (mm): the requirement. The solver stops on a relative
+// step of 1e-12 of 1 + |x| (3e-9 mm at 3000 mm), far inside it.
+const double kNoiseFreeTolMm = 1e-8;
+
+Ptr<ImageFormationModel> paperRig() { return builtinModel("paper-rig"); }
+
+//! Stacked image points (u0, v0, u1, v1, ...) of a world point in every view; false if any view fails.
+bool projectAll(const ImageFormationModel& model, const Vec3d& X, std::vector<double>& p)
+{
+    p.assign(2 * model.numViews(), 0.0);
+    for (int i = 0; i < model.numViews(); ++i)
+    {
+        Vec2d q;
+        if (model.projectPoint(i, X, q) != STATUS_OK || !model.isInImage(i, Point2d(q[0], q[1])))
+            return false;
+        p[2 * i] = q[0];
+        p[2 * i + 1] = q[1];
+    }
+    return true;
+}
+
+//! Points spread over the paper rig's working volume (z 1000..3000 mm) that both cameras see.
+std::vector<Vec3d> rigVolume(const ImageFormationModel& model)
+{
+    std::vector<Vec3d> pts;
+    std::vector<double> p;
+    for (double z = 1000; z <= 3000; z += 250)
+        for (double fx = -0.8; fx <= 0.81; fx += 0.4)
+            for (double fy = -0.8; fy <= 0.81; fy += 0.4)
+            {
+                // Spread across the common field: half-width of the field is about 0.19 z (22 deg).
+                const Vec3d X(100 + fx * 0.17 * z, fy * 0.17 * z, z);
+                if (projectAll(model, X, p))
+                    pts.push_back(X);
+            }
+    return pts;
+}
+
+/** Independent evaluation of the paper's costs at x, for the optimality checks: eq. (4) directly, and
+eq. (6)-(7) literally with the 3N x 3N pseudo-inverse of Sigma_b (not the 2-D reduction of the library). */
+double paperCost(const ImageFormationModel& model, int cost, const std::vector<double>& p, const Mat& covP,
+                 const Vec3d& x)
+{
+    const int n = model.numViews();
+    if (cost == COST_REPROJECTION)
+    {
+        Mat e(2 * n, 1, CV_64F);
+        for (int i = 0; i < n; ++i)
+        {
+            Vec2d q;
+            EXPECT_EQ(STATUS_OK, model.projectPoint(i, x, q));
+            e.at<double>(2 * i) = p[2 * i] - q[0];
+            e.at<double>(2 * i + 1) = p[2 * i + 1] - q[1];
+        }
+        return Mat(e.t() * covP.inv() * e).at<double>(0);
+    }
+    Mat b(3 * n, 1, CV_64F), dbdp = Mat::zeros(3 * n, 2 * n, CV_64F);
+    for (int i = 0; i < n; ++i)
+    {
+        Ray ray;
+        Matx<double, 6, 2> J;
+        EXPECT_EQ(STATUS_OK, model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), ray, &J));
+        const Vec3d d = ray.c - x;
+        const Vec3d bi = d - ray.v * ray.v.dot(d);
+        // db/dc = I - v v^T, db/dv = -(v d^T + (v.d) I)
+        const Matx33d dbdc = Matx33d::eye() - ray.v * ray.v.t();
+        const Matx33d dbdv = -1.0 * (ray.v * d.t() + ray.v.dot(d) * Matx33d::eye());
+        const Matx32d dbdpi = dbdc * J.get_minor<3, 2>(0, 0) + dbdv * J.get_minor<3, 2>(3, 0);
+        for (int a = 0; a < 3; ++a)
+        {
+            b.at<double>(3 * i + a) = bi[a];
+            for (int c = 0; c < 2; ++c)
+                dbdp.at<double>(3 * i + a, 2 * i + c) = dbdpi(a, c);
+        }
+    }
+    const Mat covB = dbdp * covP * dbdp.t();
+    Mat covBpinv;
+    invert(covB, covBpinv, DECOMP_SVD);
+    return Mat(b.t() * covBpinv * b).at<double>(0);
+}
+
+TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperRig)
+{
+    const Ptr<ImageFormationModel> rig = paperRig();
+    const std::vector<Vec3d> pts = rigVolume(*rig);
+    ASSERT_GT(pts.size(), 100u);
+    for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+    {
+        Triangulator::Params params;
+        params.cost = cost;
+        const Ptr<Triangulator> tri = Triangulator::create(rig, Mat(1, 1, CV_64F, Scalar(1.0)), params);
+        double worst = 0;
+        for (const Vec3d& X : pts)
+        {
+            std::vector<double> p;
+            ASSERT_TRUE(projectAll(*rig, X, p));
+            Vec3d x;
+            ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x)) << "cost " << cost << " X " << X;
+            worst = std::max(worst, norm(x - X));
+        }
+        EXPECT_LT(worst, kNoiseFreeTolMm) << "cost " << cost;
+    }
+}
+
+TEST(StereoUncertainty_Triangulator, defaultCostIsReprojectionForPinhole)
+{
+    EXPECT_EQ((int)COST_REPROJECTION, Triangulator::create(paperRig())->getCost());
+}
+
+TEST(StereoUncertainty_Triangulator, optimumHasZeroGradient)
+{
+    // At the minimizer the gradient of the paper's cost, evaluated independently (eq. (4); eq. (6)-(7) with the
+    // 3N x 3N pseudo-inverse), vanishes. Central differences with step h on a cost of size ~chi2 have
+    // truncation error O(h^2 C''') and rounding error O(eps C / h); with h = 1e-4 mm both are far below the
+    // gradient a displacement of 1e-6 mm from the optimum would give (C'' * 1e-6 ~ 1e-6 * C'' ), so we compare
+    // the gradient with C'' * 1e-6 mm, C'' estimated by the same differences.
+    const Ptr<ImageFormationModel> rig = paperRig();
+    RNG rng(20181206);
+    const double sigma = 1.0;
+    const Mat covP = Mat::eye(4, 4, CV_64F) * sigma * sigma;
+    for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+    {
+        Triangulator::Params params;
+        params.cost = cost;
+        const Ptr<Triangulator> tri = Triangulator::create(rig, covP, params);
+        for (const Vec3d& X : {Vec3d(100, 0, 1000), Vec3d(-150, 200, 2500), Vec3d(300, -300, 3000)})
+        {
+            std::vector<double> p;
+            ASSERT_TRUE(projectAll(*rig, X, p));
+            for (double& v : p)
+                v += rng.gaussian(sigma);
+            Vec3d x;
+            ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x));
+            const double h = 1e-4;
+            for (int a = 0; a < 3; ++a)
+            {
+                Vec3d xp = x, xm = x;
+                xp[a] += h;
+                xm[a] -= h;
+                const double cp = paperCost(*rig, cost, p, covP, xp), cm = paperCost(*rig, cost, p, covP, xm),
+                             c0 = paperCost(*rig, cost, p, covP, x);
+                const double grad = (cp - cm) / (2 * h), curv = (cp - 2 * c0 + cm) / (h * h);
+                EXPECT_LT(std::abs(grad), curv * 1e-6) << "cost " << cost << " axis " << a << " X " << X;
+            }
+        }
+    }
+}
+
+TEST(StereoUncertainty_Triangulator, lowerErrorThanOpenCVTriangulatePoints)
+{
+    // Maximum likelihood (eq. (4)) against cv::undistortPoints + cv::triangulatePoints (linear DLT) on the
+    // same noisy pixels, sigma = 1 px, points over the working volume: our RMS error to the truth is lower.
+    const Ptr<ImageFormationModel> rig = paperRig();
+    const Ptr<PinholeRigModel> pin = rig.dynamicCast<PinholeRigModel>();
+    ASSERT_FALSE(pin.empty());
+    const std::vector<Vec3d> pts = rigVolume(*rig);
+    RNG rng(7);
+    std::vector<Point2d> u1, u2;
+    std::vector<Vec3d> truth;
+    for (int rep = 0; rep < 4; ++rep)
+        for (const Vec3d& X : pts)
+        {
+            std::vector<double> p;
+            ASSERT_TRUE(projectAll(*rig, X, p));
+            u1.emplace_back(p[0] + rng.gaussian(1.0), p[1] + rng.gaussian(1.0));
+            u2.emplace_back(p[2] + rng.gaussian(1.0), p[3] + rng.gaussian(1.0));
+            truth.push_back(X);
+        }
+    Mat R, t;
+    pin->getPose(1, R, t);
+    Mat ours, status;
+    triangulateStereoPoints(pin->cameraMatrix(0), pin->distCoeffs(0), pin->cameraMatrix(1), pin->distCoeffs(1), R, t,
+                            u1, u2, ours, status);
+    std::vector<Point2d> n1, n2;
+    undistortPoints(u1, n1, pin->cameraMatrix(0), pin->distCoeffs(0), noArray(), noArray(),
+                    TermCriteria(TermCriteria::COUNT | TermCriteria::EPS, 100, 1e-14));
+    undistortPoints(u2, n2, pin->cameraMatrix(1), pin->distCoeffs(1), noArray(), noArray(),
+                    TermCriteria(TermCriteria::COUNT | TermCriteria::EPS, 100, 1e-14));
+    Mat P1 = Mat::eye(3, 4, CV_64F), P2(3, 4, CV_64F);
+    R.copyTo(P2.colRange(0, 3));
+    t.copyTo(P2.col(3));
+    Mat X4;
+    cv::triangulatePoints(P1, P2, n1, n2, X4);
+    double seOurs = 0, seDlt = 0;
+    for (size_t i = 0; i < truth.size(); ++i)
+    {
+        ASSERT_EQ(STATUS_OK, status.at<int>((int)i));
+        const Vec3d o(ours.at<double>((int)i, 0), ours.at<double>((int)i, 1), ours.at<double>((int)i, 2));
+        const double w = X4.at<double>(3, (int)i);
+        const Vec3d d(X4.at<double>(0, (int)i) / w, X4.at<double>(1, (int)i) / w, X4.at<double>(2, (int)i) / w);
+        seOurs += std::pow(norm(o - truth[i]), 2);
+        seDlt += std::pow(norm(d - truth[i]), 2);
+    }
+    const double rmsOurs = std::sqrt(seOurs / truth.size()), rmsDlt = std::sqrt(seDlt / truth.size());
+    std::cout << "RMS error over " << truth.size() << " points: ours " << rmsOurs << " mm, DLT " << rmsDlt << " mm"
+              << std::endl;
+    EXPECT_LT(rmsOurs, rmsDlt);
+}
+
+TEST(StereoUncertainty_Triangulator, costsAgreeToFirstOrderOnNoisyData)
+{
+    // Both costs are maximum-likelihood to first order, so their estimates differ by a second-order amount:
+    // for sigma_p = 0.1 px the difference must be a small fraction of the point's own sigma (here < 2%,
+    // a generous multiple of (sigma_p * curvature) ~ 1e-3 of sigma).
+    const Ptr<ImageFormationModel> rig = paperRig();
+    RNG rng(11);
+    const double sigma = 0.1;
+    Triangulator::Params pr, pb;
+    pr.cost = COST_REPROJECTION;
+    pb.cost = COST_RAY_DISTANCE;
+    const Mat cov = Mat(1, 1, CV_64F, Scalar(sigma * sigma));
+    const Ptr<Triangulator> tr = Triangulator::create(rig, cov, pr), tb = Triangulator::create(rig, cov, pb);
+    for (const Vec3d& X : rigVolume(*rig))
+    {
+        std::vector<double> p;
+        ASSERT_TRUE(projectAll(*rig, X, p));
+        for (double& v : p)
+            v += rng.gaussian(sigma);
+        Vec3d xr, xb;
+        ASSERT_EQ(STATUS_OK, tr->triangulatePoint(p.data(), xr));
+        ASSERT_EQ(STATUS_OK, tb->triangulatePoint(p.data(), xb));
+        // sigma_z at z with baseline B, focal f: z^2 sigma_p / (f B) ~ first-order depth error.
+        const double sigmaZ = X[2] * X[2] * sigma * std::sqrt(2.0) / (4166.67 * 200.0);
+        EXPECT_LT(norm(xr - xb), 0.02 * sigmaZ) << X;
+    }
+}
+
+TEST(StereoUncertainty_Triangulator, resultIndependentOfThreadCount)
+{
+    const Ptr<ImageFormationModel> rig = paperRig();
+    RNG rng(3);
+    const std::vector<Vec3d> pts = rigVolume(*rig);
+    Mat P((int)pts.size(), 4, CV_64F);
+    for (int i = 0; i < P.rows; ++i)
+    {
+        std::vector<double> p;
+        ASSERT_TRUE(projectAll(*rig, pts[i], p));
+        for (int a = 0; a < 4; ++a)
+            P.at<double>(i, a) = p[a] + rng.gaussian(1.0);
+    }
+    const int threads = getNumThreads();
+    Mat X1, X2, S1, S2;
+    setNumThreads(1);
+    triangulatePoints(rig, P, X1, S1);
+    setNumThreads(std::max(2, threads));
+    triangulatePoints(rig, P, X2, S2);
+    setNumThreads(threads);
+    EXPECT_EQ(0, norm(X1, X2, NORM_INF));
+    EXPECT_EQ(0, norm(S1, S2, NORM_INF));
+}
+
+TEST(StereoUncertainty_Triangulator, batchKeepsGoingPastInvalidInput)
+{
+    const Ptr<ImageFormationModel> rig = paperRig();
+    std::vector<double> p;
+    ASSERT_TRUE(projectAll(*rig, Vec3d(50, 20, 2000), p));
+    Mat P(3, 4, CV_64F);
+    for (int r = 0; r < 3; ++r)
+        for (int a = 0; a < 4; ++a)
+            P.at<double>(r, a) = p[a];
+    P.at<double>(1, 2) = std::numeric_limits<double>::quiet_NaN();
+    Mat X, S;
+    triangulatePoints(rig, P, X, S);
+    EXPECT_EQ(STATUS_OK, S.at<int>(0));
+    EXPECT_EQ(STATUS_INVALID_INPUT, S.at<int>(1));
+    EXPECT_EQ(STATUS_OK, S.at<int>(2));
+    EXPECT_TRUE(std::isnan(X.at<double>(1, 0)));
+    EXPECT_LT(std::abs(X.at<double>(2, 2) - 2000), kNoiseFreeTolMm);
+}
+
+TEST(StereoUncertainty_Triangulator, parallelRays)
+{
+    // Two coincident cameras: every pair of matching pixels gives the same ray twice.
+    const Mat K = (Mat_<double>(3, 3) << 1000, 0, 320, 0, 1000, 240, 0, 0, 1);
+    const Ptr<PinholeRigModel> rig = PinholeRigModel::create(K, noArray(), K, noArray(), Size(640, 480),
+                                                             Mat::eye(3, 3, CV_64F), Mat::zeros(3, 1, CV_64F));
+    const double p[4] = {300, 200, 300, 200};
+    Vec3d x;
+    for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+    {
+        Triangulator::Params params;
+        params.cost = cost;
+        EXPECT_EQ(STATUS_PARALLEL_RAYS, Triangulator::create(rig, noArray(), params)->triangulatePoint(p, x));
+    }
+}
+
+TEST(StereoUncertainty_Triangulator, pointBehindView)
+{
+    // Parallel cameras 200 mm apart; the left pixel looks left and the right pixel looks right, so the rays
+    // diverge and their closest point lies behind both cameras.
+    const Mat K = (Mat_<double>(3, 3) << 1000, 0, 320, 0, 1000, 240, 0, 0, 1);
+    const Ptr<PinholeRigModel> rig = PinholeRigModel::create(K, noArray(), K, noArray(), Size(640, 480),
+                                                             Mat::eye(3, 3, CV_64F), (Mat_<double>(3, 1) << -200, 0, 0));
+    const double p[4] = {220, 240, 420, 240};
+    Vec3d x;
+    for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+    {
+        Triangulator::Params params;
+        params.cost = cost;
+        EXPECT_EQ(STATUS_BEHIND_VIEW, Triangulator::create(rig, noArray(), params)->triangulatePoint(p, x)) << cost;
+    }
+}
+
+TEST(StereoUncertainty_Triangulator, badArgumentsNameTheArgument)
+{
+    const Ptr<ImageFormationModel> rig = paperRig();
+    auto expectThrowMentioning = [](const std::function<void()>& f, const std::string& what) {
+        try
+        {
+            f();
+            ADD_FAILURE() << "no exception; expected one mentioning " << what;
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string::npos, e.err.find(what)) << e.err;
+        }
+    };
+    expectThrowMentioning([&] { Triangulator::create(Ptr<ImageFormationModel>()); }, "model");
+    expectThrowMentioning([&] { Triangulator::create(rig, Mat::eye(3, 3, CV_64F)); }, "imagePointCov");
+    expectThrowMentioning([&] { Triangulator::create(rig, -Mat::eye(4, 4, CV_64F)); }, "imagePointCov");
+    expectThrowMentioning([&] { Triangulator::create(rig, Mat(1, 1, CV_64F, Scalar(0.0))); }, "imagePointCov");
+    Mat asym = Mat::eye(4, 4, CV_64F);
+    asym.at<double>(0, 1) = 0.5;
+    expectThrowMentioning([&] { Triangulator::create(rig, asym); }, "symmetric");
+    Mat nanCov = Mat::eye(4, 4, CV_64F);
+    nanCov.at<double>(2, 2) = std::numeric_limits<double>::quiet_NaN();
+    expectThrowMentioning([&] { Triangulator::create(rig, nanCov); }, "finite");
+    Triangulator::Params bad;
+    bad.cost = 7;
+    expectThrowMentioning([&] { Triangulator::create(rig, noArray(), bad); }, "params.cost");
+    Mat X;
+    expectThrowMentioning([&] { triangulatePoints(rig, Mat::zeros(3, 3, CV_64F), X); }, "imagePoints");
+}
+
+}  // namespace
+}  // namespace opencv_test

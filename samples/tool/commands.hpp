@@ -1,0 +1,28 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The tool's subcommands. Each takes the arguments after its name, returns the process exit status, and
+// throws UsageError (or cv::Exception) for anything the user must fix; main() turns those into one line on
+// stderr and exit status 2.
+#ifndef STEREO_UNCERTAINTY_TOOL_COMMANDS_HPP
+#define STEREO_UNCERTAINTY_TOOL_COMMANDS_HPP
+
+#include <string>
+
+#include "opencv2/stereo_uncertainty.hpp"
+
+namespace su_tool {
+
+int cmdProject(int argc, char** argv);
+int cmdTriangulate(int argc, char** argv);
+int cmdDemo(int argc, char** argv);
+
+//! The calibration named by --calib (a built-in name, a file, or "intrinsics.yml,extrinsics.yml").
+cv::stereo_uncertainty::Calibration loadCalibration(const std::string& source);
+
+//! The help line shared by every --calib option.
+extern const char* const kCalibHelp;
+
+}  // namespace su_tool
+
+#endif

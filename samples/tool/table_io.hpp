@@ -1,0 +1,59 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The tool's files: point tables in (CSV with a header) and out (CSV, or YAML/JSON/XML through
+// cv::FileStorage), every output written to a temporary file and renamed at the end.
+#ifndef STEREO_UNCERTAINTY_TOOL_TABLE_IO_HPP
+#define STEREO_UNCERTAINTY_TOOL_TABLE_IO_HPP
+
+#include <string>
+#include <vector>
+
+#include "opencv2/core.hpp"
+
+namespace su_tool {
+
+//! A numeric table read from a CSV file: the requested columns, in the requested order.
+struct Table
+{
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+};
+
+/** Reads a CSV file with a header line. Every requested column must be present (any order, other columns
+are an error too, so a typo is caught); every cell must be a number. Blank lines are skipped. Errors name
+the file, the line and the column. */
+Table readCsvTable(const std::string& path, const std::vector<std::string>& columns);
+
+/** Output format from the file name: "csv", "yml", "json" or "xml"; anything else is a UsageError. */
+std::string outputFormat(const std::string& path);
+
+/** A file that appears under its name only when commit() is called: it is written to a temporary name in the
+same directory and renamed; if the object dies uncommitted the temporary file is removed. */
+class AtomicOutput
+{
+public:
+    explicit AtomicOutput(const std::string& path);
+    ~AtomicOutput();
+    AtomicOutput(const AtomicOutput&) = delete;
+    AtomicOutput& operator=(const AtomicOutput&) = delete;
+    const std::string& tempPath() const { return tmp_; }
+    void commit();
+
+private:
+    std::string path_, tmp_;
+    bool committed_ = false;
+};
+
+/** Writes a table of numeric columns plus a final "status" text column. CSV: a header and one line per row
+(numbers with 17 significant digits, "nan" for missing values). YAML/JSON/XML: a node `rootName` holding a
+sequence of maps {column: value, ..., status: "..."}. */
+void writeTable(const std::string& path, const std::string& rootName, const std::vector<std::string>& columns,
+                const std::vector<std::vector<double>>& rows, const std::vector<std::string>& status);
+
+//! cv::FileStorage flags for a format name ("yml", "json", "xml").
+int fileStorageFlags(const std::string& format);
+
+}  // namespace su_tool
+
+#endif

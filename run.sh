@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# stereo_uncertainty: the two commands of the README.
+#   ./run.sh          installs what is missing (Debian 12), builds, and runs the main job on the built-in system
+#   ./run.sh test     installs what is missing, builds, and runs the whole standalone test suite (unit + end-to-end)
+# The build goes to ./build (the tool is build/bin/stereo_uncertainty). Set SU_JOBS to change the parallelism.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(cmake g++ make pkg-config libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev libboost-math-dev
+          python3 python3-numpy python3-matplotlib)
+
+install_dependencies() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "run.sh: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+}
+
+build() {
+  local jobs="${SU_JOBS:-$(nproc)}"
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSU_WERROR=ON >/dev/null
+  cmake --build build -j"$jobs"
+}
+
+install_dependencies
+build
+case "${1:-main}" in
+  main)
+    shift || true
+    ./build/bin/stereo_uncertainty demo "$@"
+    ;;
+  test)
+    ctest --test-dir build --output-on-failure -j"${SU_JOBS:-$(nproc)}"
+    ;;
+  *)
+    echo "usage: ./run.sh [test]" >&2
+    exit 2
+    ;;
+esac

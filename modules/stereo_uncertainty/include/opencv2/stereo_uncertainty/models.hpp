@@ -220,6 +220,188 @@ public:
     CV_WRAP virtual void getPose(int view, OutputArray R, OutputArray t) const = 0;
 };
 
+/** @brief The single-sensor stereo prism endoscope: a non-central ray-tracing model, eq. (2) of
+@cite Gorevoy2018.
+
+One lens and one sensor look through a biprism; the image is split at the column u_split: view 0
+(channel 1 of the paper) is the half u < u_split, view 1 (channel 2) the half u >= u_split. Both views share
+the camera (intrinsics and distortion), the glass and the rigid transform E; each view has its own two
+refracting planes (plane 1 = the back face the light from the lens enters, plane 2 = the front face it
+leaves by). A plane is \f$\{x : n \cdot x = d\}\f$ in the lens frame, n a unit normal, d in mm.
+
+**Inverse map** (backprojectPoint, closed form) of a pixel p = (u, v) of view i, exactly the chain of
+the project's specification (lens frame = camera frame: x right, y down, z along the optical axis, origin
+at the projection centre):
+1. \f$y_d = (v - c_y)/f_y,\ x_d = (u - c_x - s\,y_d)/f_x\f$ (s the skew; the pixel origin is the centre of
+   the top-left pixel);
+2. explicit inverse radial distortion: \f$r^2 = x_d^2 + y_d^2,\ (x_u, y_u) = (x_d, y_d)(1 + k_1 r^2 + k_2 r^4)\f$;
+3. the ray from (0,0,0) with unit direction \f$\mathrm{normalize}(x_u, y_u, 1)\f$;
+4. intersection with plane 1 of view i and refraction from air (index 1) into the glass (index n_g);
+5. intersection with plane 2 of view i and refraction from the glass into air;
+6. \f$E^{-1}\f$: \f$c = R^T(c_L - t),\ v = R^T v_L\f$ with (R, t) = lensFromWorld (x_lens = R x_world + t).
+
+Refraction is the vector Snell law: for a unit incoming direction i and the plane normal n oriented so
+that \f$n \cdot i < 0\f$, \f$\eta = n_{from}/n_{to}\f$, \f$k = 1 - \eta^2(1 - (n \cdot i)^2)\f$; k <= 0 is total
+internal reflection (STATUS_TOTAL_INTERNAL_REFLECTION), otherwise
+\f$t = \eta i - (\eta (n \cdot i) + \sqrt{k})\, n\f$. A ray parallel to a plane (\f$|n \cdot v| < 10^{-12}\f$) or whose
+intersection lies at or behind its start misses it (STATUS_MISSED_SURFACE). The result is the world ray
+(c, v): c the exit point on plane 2 (mm), v the unit exit direction.
+
+backprojectPoint() returns STATUS_WRONG_CHANNEL for a pixel on the other side of the split (view 0:
+u >= u_split; view 1: u < u_split). A pixel on the view's side but outside the sensor is still traced
+(STATUS_OK; isInImage() is false there), like an undistortion outside the image of a pinhole model.
+
+**Forward map** (projectPoint, iterative: hasExplicitForward() is false) by ray aiming: Gauss-Newton
+(with step halving) on the pixel p until the ray of p passes through the point x, the residual being the
+two components of \f$b = (I - v v^T)(c - x)\f$ in a basis perpendicular to v. It starts from the view's
+virtual pinhole (the least-squares centre of the view's rays, precomputed at construction, with a cubic
+map from ray direction to pixel fitted on a grid of the view's pixels) and stops when the Newton step is
+below 1e-10 px, accepting only a residual below 1e-9 mm. It returns STATUS_OK with the pixel (which may
+lie outside the sensor: see isInImage()), or:
+- STATUS_BEHIND_VIEW when the point is not in front of the view's virtual centre, or lies before the exit
+  point c along the converged ray (e.g. inside the prism);
+- STATUS_WRONG_CHANNEL when the pixel whose ray passes through the point is on the other side of the split
+  (the point is seen, if at all, by the other view only);
+- STATUS_TOTAL_INTERNAL_REFLECTION when the iteration is stopped at the edge of the totally reflected
+  region (the point could only be seen through it: no pixel of the view images it);
+- STATUS_NO_CONVERGENCE otherwise (e.g. far outside the field). No wrong pixel is ever returned.
+
+**Jacobians**, all analytic: backprojectPoint gives d(c,v)/d(u,v) (6x2) and d(c,v)/dk (6 x 26; the
+columns of the other view's planes are zero) by the chain rule through the six steps. projectPoint gives
+d(u,v)/dX (2x3) and d(u,v)/dk (2 x 26) by the implicit function theorem applied to b(p, X, k) = 0 with the
+backprojection Jacobians at the converged pixel: with B a 3x2 basis perpendicular to v and s = v.(X - c),
+\f$J = B^T(\partial c/\partial p + s\,\partial v/\partial p)\f$, \f$\partial p/\partial X = J^{-1}B^T\f$,
+\f$\partial p/\partial k = -J^{-1}B^T(\partial c/\partial k + s\,\partial v/\partial k)\f$.
+
+**Parameter vector k** (numParams() = 26), in this order (paramNames() in quotes):
+| index | name | unit | meaning |
+| --- | --- | --- | --- |
+| 0-4 | "fx" "fy" "cx" "cy" "skew" | px | camera matrix [fx skew cx; 0 fy cy; 0 0 1] |
+| 5-6 | "k1" "k2" | - | inverse radial distortion of step 2 |
+| 7 | "n_g" | - | refractive index of the glass |
+| 8-10 | "plane1.view0.angle_x" "plane1.view0.angle_y" "plane1.view0.d" | rad, rad, mm | plane 1 of view 0 |
+| 11-13 | "plane1.view1.angle_x" ... | | plane 1 of view 1 |
+| 14-16 | "plane2.view0.angle_x" ... | | plane 2 of view 0 |
+| 17-19 | "plane2.view1.angle_x" ... | | plane 2 of view 1 |
+| 20-22 | "lensFromWorld.rx" ".ry" ".rz" | rad | rotation vector of R (cv::Rodrigues) |
+| 23-25 | "lensFromWorld.tx" ".ty" ".tz" | mm | translation t: x_lens = R x_world + t |
+
+Normal angles: \f$n = \mathrm{normalize}(\tan a_x, \tan a_y, 1)\f$, i.e. \f$a_x = \mathrm{atan}(n_x/n_z)\f$,
+\f$a_y = \mathrm{atan}(n_y/n_z)\f$, both in (-pi/2, pi/2): the angle of the normal from the optical axis seen
+in the xz plane and in the yz plane. The convention is regular for every normal with n_z > 0 (singular only
+for planes parallel to the optical axis, which cannot be in the field), so also at the canonical normals
+(a_x = 0 for plane 1, a_x = -38 deg / +38 deg for plane 2 of view 0 / view 1). Normals are stored with
+n_z > 0 (a normal given with n_z < 0 is flipped together with d: the same plane). d is the offset along the
+normal: the plane's intersection with the z axis is at z = d / n_z.
+
+Plane 1 is one entry per view although the canonical endoscope (and most real prisms) has one back face
+shared by both channels: the per-view form is the more general one (e.g. a back face that is a shallow roof
+too), and a shared face is expressed in Sigma_k by fully correlated (equal) entries of the two blocks. The
+split column u_split and the image size are not calibrated quantities and are not in k.
+
+**Canonical endoscope** (the default Geometry): 1920x1080 px, fx = fy = 910, (cx, cy) = (960, 540),
+skew 0, k1 = 0.05, k2 = 0, u_split = 960, n_g = 1.5168 (N-BK7), plane 1 of both views z = 0.8 mm, plane 2
+through the ridge point (0, 0, 2.3) mm with n = normalize(-/+ tan 38 deg, 0, 1) for view 0 / view 1, E the
+identity. Also available as builtinModel("paper-endoscope") and in samples/data/paper_endoscope.yml.
+
+**File format** (Algorithm::write() / read(); read() reads the map it is given, e.g. the file root, and
+throws naming the offending node, e.g. "prism model: node 'view1.plane2.normal' must be a sequence of 3
+numbers"):
+@code{.yaml}
+model: "prism"
+image_width: 1920            # px
+image_height: 1080
+u_split: 960.                # px, view 0: u < u_split
+camera:
+  fx: 910.                   # px
+  fy: 910.
+  cx: 960.
+  cy: 540.
+  skew: 0.                   # optional, default 0
+  k1: 0.05                   # optional, default 0 (inverse radial distortion)
+  k2: 0.                     # optional, default 0
+glass_index: 1.5168
+view0:
+  plane1: { normal: [ 0., 0., 1. ], d: 0.8 }   # unit normal (lens frame), offset d (mm)
+  plane2: { normal: [ -0.6156614753256583, 0., 0.7880107536067219 ], d: 1.8124247332955604 }
+view1:
+  plane1: { normal: [ 0., 0., 1. ], d: 0.8 }
+  plane2: { normal: [ 0.6156614753256583, 0., 0.7880107536067219 ], d: 1.8124247332955604 }
+lens_from_world:             # optional, default identity: x_lens = R x_world + t
+  rvec: [ 0., 0., 0. ]       # rotation vector of R, rad
+  tvec: [ 0., 0., 0. ]       # t, mm
+@endcode
+
+**Thread safety.** Immutable after creation (read() excepted); all const methods may be called
+concurrently. projectPoint() and backprojectPoint() do not allocate.
+ */
+class CV_EXPORTS_W PrismModel : public ImageFormationModel
+{
+public:
+    /** @brief Everything that defines a prism model. The default constructor gives the canonical endoscope.
+    Frames: all vectors are in the lens frame (x right, y down, z along the optical axis, origin at the
+    projection centre), except where a field says otherwise. Lengths in mm.
+     */
+    struct CV_EXPORTS_W_SIMPLE Geometry
+    {
+        //! The canonical endoscope (see PrismModel).
+        CV_WRAP Geometry();
+        //! Sensor size, px. Default 1920 x 1080.
+        CV_PROP_RW Size imageSize;
+        //! Focal length along u, px. Default 910.
+        CV_PROP_RW double fx;
+        //! Focal length along v, px. Default 910.
+        CV_PROP_RW double fy;
+        //! Principal point u, px. Default 960.
+        CV_PROP_RW double cx;
+        //! Principal point v, px. Default 540.
+        CV_PROP_RW double cy;
+        //! Skew, px (u = fx x_d + skew y_d + cx). Default 0.
+        CV_PROP_RW double skew;
+        //! Inverse radial distortion coefficient of r^2 (step 2 of the inverse map). Default 0.05.
+        CV_PROP_RW double k1;
+        //! Inverse radial distortion coefficient of r^4. Default 0.
+        CV_PROP_RW double k2;
+        //! Split column, px: view 0 is u < uSplit, view 1 is u >= uSplit. Default 960.
+        CV_PROP_RW double uSplit;
+        //! Refractive index of the prism glass (>= 1; air is 1). Default 1.5168 (N-BK7 at 587.6 nm).
+        CV_PROP_RW double glassIndex;
+        //! Unit normal of plane 1 (back face) of view 0, lens frame. Default (0, 0, 1).
+        CV_PROP_RW Vec3d view0Plane1Normal;
+        //! Offset d of plane 1 of view 0 (plane n.x = d), mm. Default 0.8.
+        CV_PROP_RW double view0Plane1Offset;
+        //! Unit normal of plane 2 (front face) of view 0, lens frame. Default normalize(-tan 38deg, 0, 1).
+        CV_PROP_RW Vec3d view0Plane2Normal;
+        //! Offset d of plane 2 of view 0, mm. Default 2.3 cos 38deg (the plane through (0, 0, 2.3)).
+        CV_PROP_RW double view0Plane2Offset;
+        //! Unit normal of plane 1 of view 1, lens frame. Default (0, 0, 1).
+        CV_PROP_RW Vec3d view1Plane1Normal;
+        //! Offset d of plane 1 of view 1, mm. Default 0.8.
+        CV_PROP_RW double view1Plane1Offset;
+        //! Unit normal of plane 2 of view 1, lens frame. Default normalize(+tan 38deg, 0, 1).
+        CV_PROP_RW Vec3d view1Plane2Normal;
+        //! Offset d of plane 2 of view 1, mm. Default 2.3 cos 38deg.
+        CV_PROP_RW double view1Plane2Offset;
+        //! Rotation vector (cv::Rodrigues, rad) of R in lensFromWorld: x_lens = R x_world + t. Default 0.
+        CV_PROP_RW Vec3d lensFromWorldRotation;
+        //! Translation t of lensFromWorld, mm. Default 0 (world frame = lens frame).
+        CV_PROP_RW Vec3d lensFromWorldTranslation;
+    };
+
+    /** @brief Creates a prism model.
+    @param geometry the model; the default is the canonical endoscope.
+    @throws cv::Exception (StsBadArg) whose message names the Geometry field when a value is not finite, the
+    image size is not positive, uSplit is not inside the image (0 < uSplit < width), a focal length is not
+    positive, glassIndex < 1, a normal is zero or not unit to 1e-9, a plane is parallel to the optical axis
+    (n_z = 0), or a plane is not in the field: the ray of the central pixel of a view's half does not cross
+    plane 1 and then plane 2 (it misses one of them or is totally reflected).
+     */
+    CV_WRAP static Ptr<PrismModel> create(const PrismModel::Geometry& geometry = PrismModel::Geometry());
+
+    //! The model's geometry (normals with n_z > 0, as stored).
+    CV_WRAP virtual PrismModel::Geometry getGeometry() const = 0;
+};
+
 //! @}
 
 }  // namespace stereo_uncertainty

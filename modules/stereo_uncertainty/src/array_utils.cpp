@@ -112,6 +112,23 @@ Mat expandImagePointCov(InputArray cov, int numViews, const char* what)
                                       what, n, n, n, describe(m).c_str()));
 }
 
+Mat whitener(const Mat& S)
+{
+    const int n = S.rows;
+    Eigen::MatrixXd e(n, n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            e(i, j) = S.at<double>(i, j);
+    Eigen::LLT<Eigen::MatrixXd> llt(e);
+    CV_Assert(llt.info() == Eigen::Success);
+    const Eigen::MatrixXd Linv = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+    Mat W(n, n, CV_64F);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            W.at<double>(i, j) = Linv(i, j);
+    return W;
+}
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -30,6 +30,10 @@ of the accepted forms: empty (identity), 1x1 (sigma_p^2 I), 2N x 2 (per-view 2x2
 independent) or 2N x 2N. Checked symmetric positive definite; errors name `what`. */
 Mat expandImagePointCov(InputArray cov, int numViews, const char* what);
 
+/** W = L^-1 for a symmetric positive definite S = L L^T (Cholesky, L lower triangular), so that
+|W e|^2 = e^T S^-1 e. S must already be checked positive definite. */
+Mat whitener(const Mat& S);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -155,55 +155,78 @@ TEST(StereoUncertainty_Triangulator, optimumHasZeroGradient)
     }
 }
 
-TEST(StereoUncertainty_Triangulator, lowerErrorThanOpenCVTriangulatePoints)
+/** Maximum likelihood (eq. (4)) against cv::undistortPoints + cv::triangulatePoints (linear DLT) on the same
+noisy pixels (sigma = 1 px) of points over the working volume of a rig: our squared error to the truth is lower
+on average. The comparison is paired (same pixels): the mean of e_DLT^2 - e_ours^2 must exceed 3 of its own
+standard errors (minZ = 3), so the test states a statistically significant improvement, not a lucky draw; with
+minZ = -3 it states that ours is not worse. */
+void expectLowerErrorThanDlt(const Ptr<PinholeRigModel>& pin, int reps, double minZ, double sigma1 = 1.0,
+                             double sigma2 = 1.0)
 {
-    // Maximum likelihood (eq. (4)) against cv::undistortPoints + cv::triangulatePoints (linear DLT) on the
-    // same noisy pixels, sigma = 1 px, points over the working volume: our RMS error to the truth is lower.
-    const Ptr<ImageFormationModel> rig = paperRig();
-    const Ptr<PinholeRigModel> pin = rig.dynamicCast<PinholeRigModel>();
-    ASSERT_FALSE(pin.empty());
-    const std::vector<Vec3d> pts = rigVolume(*rig);
+    const std::vector<Vec3d> pts = rigVolume(*pin);
     RNG rng(7);
     std::vector<Point2d> u1, u2;
     std::vector<Vec3d> truth;
-    for (int rep = 0; rep < 4; ++rep)
+    for (int rep = 0; rep < reps; ++rep)
         for (const Vec3d& X : pts)
         {
             std::vector<double> p;
-            ASSERT_TRUE(projectAll(*rig, X, p));
-            u1.emplace_back(p[0] + rng.gaussian(1.0), p[1] + rng.gaussian(1.0));
-            u2.emplace_back(p[2] + rng.gaussian(1.0), p[3] + rng.gaussian(1.0));
+            ASSERT_TRUE(projectAll(*pin, X, p));
+            u1.emplace_back(p[0] + rng.gaussian(sigma1), p[1] + rng.gaussian(sigma1));
+            u2.emplace_back(p[2] + rng.gaussian(sigma2), p[3] + rng.gaussian(sigma2));
             truth.push_back(X);
         }
     Mat R, t;
     pin->getPose(1, R, t);
     Mat ours, status;
+    const Mat cov = (Mat_<double>(4, 2) << sigma1 * sigma1, 0, 0, sigma1 * sigma1, sigma2 * sigma2, 0, 0, sigma2 * sigma2);
     triangulateStereoPoints(pin->cameraMatrix(0), pin->distCoeffs(0), pin->cameraMatrix(1), pin->distCoeffs(1), R, t,
-                            u1, u2, ours, status);
+                            u1, u2, ours, status, cov);
     std::vector<Point2d> n1, n2;
-    undistortPoints(u1, n1, pin->cameraMatrix(0), pin->distCoeffs(0), noArray(), noArray(),
-                    TermCriteria(TermCriteria::COUNT | TermCriteria::EPS, 100, 1e-14));
-    undistortPoints(u2, n2, pin->cameraMatrix(1), pin->distCoeffs(1), noArray(), noArray(),
-                    TermCriteria(TermCriteria::COUNT | TermCriteria::EPS, 100, 1e-14));
+    const TermCriteria tight(TermCriteria::COUNT | TermCriteria::EPS, 100, 1e-14);
+    undistortPoints(u1, n1, pin->cameraMatrix(0), pin->distCoeffs(0), noArray(), noArray(), tight);
+    undistortPoints(u2, n2, pin->cameraMatrix(1), pin->distCoeffs(1), noArray(), noArray(), tight);
     Mat P1 = Mat::eye(3, 4, CV_64F), P2(3, 4, CV_64F);
     R.copyTo(P2.colRange(0, 3));
     t.copyTo(P2.col(3));
     Mat X4;
     cv::triangulatePoints(P1, P2, n1, n2, X4);
-    double seOurs = 0, seDlt = 0;
-    for (size_t i = 0; i < truth.size(); ++i)
+    double sumD = 0, sumD2 = 0, seOurs = 0, seDlt = 0;
+    const int n = (int)truth.size();
+    for (int i = 0; i < n; ++i)
     {
-        ASSERT_EQ(STATUS_OK, status.at<int>((int)i));
-        const Vec3d o(ours.at<double>((int)i, 0), ours.at<double>((int)i, 1), ours.at<double>((int)i, 2));
-        const double w = X4.at<double>(3, (int)i);
-        const Vec3d d(X4.at<double>(0, (int)i) / w, X4.at<double>(1, (int)i) / w, X4.at<double>(2, (int)i) / w);
-        seOurs += std::pow(norm(o - truth[i]), 2);
-        seDlt += std::pow(norm(d - truth[i]), 2);
+        ASSERT_EQ(STATUS_OK, status.at<int>(i));
+        const Vec3d o(ours.at<double>(i, 0), ours.at<double>(i, 1), ours.at<double>(i, 2));
+        const double w = X4.at<double>(3, i);
+        const Vec3d d(X4.at<double>(0, i) / w, X4.at<double>(1, i) / w, X4.at<double>(2, i) / w);
+        const double eo = std::pow(norm(o - truth[i]), 2), ed = std::pow(norm(d - truth[i]), 2);
+        seOurs += eo;
+        seDlt += ed;
+        sumD += ed - eo;
+        sumD2 += (ed - eo) * (ed - eo);
     }
-    const double rmsOurs = std::sqrt(seOurs / truth.size()), rmsDlt = std::sqrt(seDlt / truth.size());
-    std::cout << "RMS error over " << truth.size() << " points: ours " << rmsOurs << " mm, DLT " << rmsDlt << " mm"
-              << std::endl;
-    EXPECT_LT(rmsOurs, rmsDlt);
+    const double meanD = sumD / n, sdD = std::sqrt((sumD2 - n * meanD * meanD) / (n - 1));
+    const double z = meanD / (sdD / std::sqrt((double)n));
+    std::cout << "RMS error over " << n << " points: ours " << std::sqrt(seOurs / n) << " mm, DLT "
+              << std::sqrt(seDlt / n) << " mm; paired improvement z = " << z << std::endl;
+    EXPECT_GT(z, minZ);
+}
+
+TEST(StereoUncertainty_Triangulator, notWorseThanOpenCVTriangulatePointsOnPaperRig)
+{
+    // On the paper's symmetric rig (equal lenses, mild distortion) DLT on undistorted points is nearly
+    // efficient: the measured improvement is about 1e-4 of the RMS error, below what 3700 points resolve
+    // (z ~ 1). So here we assert only that ours is not worse; the next test shows the improvement.
+    expectLowerErrorThanDlt(paperRig().dynamicCast<PinholeRigModel>(), 20, -3.0);
+}
+
+TEST(StereoUncertainty_Triangulator, lowerErrorThanOpenCVTriangulatePointsWithUnequalNoise)
+{
+    // One camera noisier than the other (sigma 0.3 px and 1.5 px): DLT weights both views alike, the
+    // Mahalanobis reprojection error of eq. (4) weights them by their covariance. With two views only one of
+    // the four image coordinates is redundant (the epipolar direction), so the gain is small (~0.1% of the
+    // RMS error, dominated by depth) but systematic: 3700 paired points resolve it at z ~ 6.
+    expectLowerErrorThanDlt(paperRig().dynamicCast<PinholeRigModel>(), 20, 3.0, 0.3, 1.5);
 }
 
 TEST(StereoUncertainty_Triangulator, costsAgreeToFirstOrderOnNoisyData)
@@ -299,7 +322,7 @@ TEST(StereoUncertainty_Triangulator, pointBehindView)
     // diverge and their closest point lies behind both cameras.
     const Mat K = (Mat_<double>(3, 3) << 1000, 0, 320, 0, 1000, 240, 0, 0, 1);
     const Ptr<PinholeRigModel> rig = PinholeRigModel::create(K, noArray(), K, noArray(), Size(640, 480),
-                                                             Mat::eye(3, 3, CV_64F), (Mat_<double>(3, 1) << -200, 0, 0));
+                                                             Mat::eye(3, 3, CV_64F), Mat((Mat_<double>(3, 1) << -200, 0, 0)));
     const double p[4] = {220, 240, 420, 240};
     Vec3d x;
     for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})

@@ -1,0 +1,180 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "precomp.hpp"
+#include "triangulation_problem.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+//! Orthonormal basis (rows) of the plane perpendicular to the unit vector v.
+static Matx23d perpendicularBasis(const Vec3d& v)
+{
+    // Cross with the coordinate axis least aligned with v: well conditioned for every v.
+    const double ax = std::abs(v[0]), ay = std::abs(v[1]), az = std::abs(v[2]);
+    const Vec3d a = (ax <= ay && ax <= az) ? Vec3d(1, 0, 0) : (ay <= az ? Vec3d(0, 1, 0) : Vec3d(0, 0, 1));
+    const Vec3d e1 = normalize(v.cross(a));
+    const Vec3d e2 = v.cross(e1);
+    return Matx23d(e1[0], e1[1], e1[2], e2[0], e2[1], e2[2]);
+}
+
+int TriangulationProblem::init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
+                               bool withParamJacobians)
+{
+    model_ = &model;
+    cost_ = cost;
+    whiten_ = whiten;
+    p_ = p;
+    const int n = model.numViews(), np = model.numParams();
+    rays_.resize(n);
+    const bool needJacobian = cost == COST_RAY_DISTANCE;
+    for (int i = 0; i < n; ++i)
+    {
+        ViewRay& r = rays_[i];
+        Ray ray;
+        Matx<double, 6, 2> J;
+        r.dParams.resize(withParamJacobians && needJacobian ? 6 * np : 0);
+        const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), ray, needJacobian ? &J : 0,
+                                              r.dParams.empty() ? 0 : r.dParams.data());
+        if (st != STATUS_OK)
+            return st;
+        r.c = ray.c;
+        r.v = ray.v;
+        if (needJacobian)
+        {
+            r.Et = perpendicularBasis(r.v);
+            r.P = r.Et * J.get_minor<3, 2>(0, 0);
+            r.Q = r.Et * J.get_minor<3, 2>(3, 0);
+        }
+    }
+    return STATUS_OK;
+}
+
+int TriangulationProblem::midpoint(Vec3d& x) const
+{
+    // sum_i (I - v_i v_i^T)(x - c_i) = 0
+    Matx33d A = Matx33d::zeros();
+    Vec3d b(0, 0, 0);
+    for (const ViewRay& r : rays_)
+    {
+        const Matx33d Pi = Matx33d::eye() - r.v * r.v.t();
+        A += Pi;
+        b += Pi * r.c;
+    }
+    Matx31d w;
+    Matx33d U, Vt;
+    SVD::compute(A, w, U, Vt);
+    // For two rays at angle theta the smallest singular value is about theta^2/2 (largest ~2): 1e-12 means
+    // theta below 1.4e-6 rad, where the point is not determined.
+    if (!(w(2) > 1e-12 * w(0)))
+        return STATUS_PARALLEL_RAYS;
+    x = A.solve(b, DECOMP_CHOLESKY);
+    return STATUS_OK;
+}
+
+bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const
+{
+    const int n = (int)rays_.size();
+    Mat e(2 * n, 1, CV_64F), Je;
+    if (Rx)
+        Je.create(2 * n, 3, CV_64F);
+    for (int i = 0; i < n; ++i)
+    {
+        Vec2d y;
+        Matx23d dy;
+        if (cost_ == COST_REPROJECTION)
+        {
+            Vec2d proj;
+            if (model_->projectPoint(i, x, proj, Rx ? &dy : 0) != STATUS_OK)
+                return false;
+            y = proj - Vec2d(p_[2 * i], p_[2 * i + 1]);
+        }
+        else
+        {
+            const ViewRay& ray = rays_[i];
+            const Vec3d d = ray.c - x;
+            const double s = ray.v.dot(d);
+            const Matx22d M = ray.P - s * ray.Q;
+            const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+            if (!(std::abs(det) > 0))
+                return false;
+            const Matx22d Minv = M.inv();
+            y = Minv * (ray.Et * d);
+            if (Rx)
+                dy = -1.0 * (Minv * (ray.Et + (ray.Q * y) * ray.v.t()));
+        }
+        e.at<double>(2 * i) = y[0];
+        e.at<double>(2 * i + 1) = y[1];
+        if (Rx)
+            for (int a = 0; a < 2; ++a)
+                for (int b = 0; b < 3; ++b)
+                    Je.at<double>(2 * i + a, b) = dy(a, b);
+    }
+    r = whiten_ * e;
+    if (Rx)
+        *Rx = whiten_ * Je;
+    return true;
+}
+
+bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) const
+{
+    const int n = (int)rays_.size(), np = model_->numParams();
+    Mat Ek;
+    if (Rk)
+        Ek = Mat::zeros(2 * n, np, CV_64F);
+    if (cost_ == COST_REPROJECTION)
+    {
+        Rp = -whiten_;
+        if (Rk)
+        {
+            std::vector<double> jk(2 * np);
+            for (int i = 0; i < n; ++i)
+            {
+                Vec2d proj;
+                if (model_->projectPoint(i, x, proj, 0, jk.data()) != STATUS_OK)
+                    return false;
+                for (int a = 0; a < 2; ++a)
+                    for (int j = 0; j < np; ++j)
+                        Ek.at<double>(2 * i + a, j) = jk[a * np + j];
+            }
+        }
+    }
+    else
+    {
+        Rp = whiten_.clone();
+        if (Rk)
+            for (int i = 0; i < n; ++i)
+            {
+                const ViewRay& ray = rays_[i];
+                CV_Assert((int)ray.dParams.size() == 6 * np);
+                const double s = ray.v.dot(ray.c - x);
+                const Matx22d M = ray.P - s * ray.Q;
+                if (!(std::abs(M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0)) > 0))
+                    return false;
+                const Matx22d Minv = M.inv();
+                for (int j = 0; j < np; ++j)
+                {
+                    const Vec3d dc(ray.dParams[0 * np + j], ray.dParams[1 * np + j], ray.dParams[2 * np + j]);
+                    const Vec3d dv(ray.dParams[3 * np + j], ray.dParams[4 * np + j], ray.dParams[5 * np + j]);
+                    const Vec2d dy = Minv * (ray.Et * (dc - s * dv));
+                    Ek.at<double>(2 * i, j) = dy[0];
+                    Ek.at<double>(2 * i + 1, j) = dy[1];
+                }
+            }
+    }
+    if (Rk)
+        *Rk = whiten_ * Ek;
+    return true;
+}
+
+bool TriangulationProblem::inFrontOfAllViews(const Vec3d& x) const
+{
+    for (const ViewRay& ray : rays_)
+        if (!(ray.v.dot(x - ray.c) > 0))
+            return false;
+    return true;
+}
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv

@@ -1,0 +1,82 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The triangulation cost of one world point as a whitened least-squares residual r(x), shared by the
+// Triangulator (which minimizes |r|^2 with cv::LMSolver) and the linearization propagator (which needs
+// dr/dx, dr/dp and dr/dk at the optimum).
+//
+//  - COST_REPROJECTION, eq. (4):  r = W (p^(x, k) - p),  W = Lp^-1, Sigma_p = Lp Lp^T.
+//  - COST_RAY_DISTANCE, eq. (6):  b_i = (I - v_i v_i^T)(c_i - x) lies in the plane perpendicular to ray i. In an
+//    orthonormal basis E_i (3x2) of that plane beta_i = E_i^T (c_i - x), b_i = E_i beta_i. From eq. (7),
+//    d(beta_i)/d(p_i) = E_i^T Jc_i - s_i E_i^T Jv_i =: M_i(s_i) with s_i = v_i^T (c_i - x), so
+//    Sigma_beta = M Sigma_p M^T (M block-diagonal, 2N x 2N) and
+//        b^T Sigma_b^+ b = beta^T Sigma_beta^-1 beta = |W M(x)^-1 beta(x)|^2,
+//    i.e. r = W y with y_i = M_i^-1 beta_i, a "pixel-space" offset of x from ray i. Sigma_b keeps its
+//    dependence on x (through s_i): dy_i/dx = -M_i^-1 (E_i^T + Q_i y_i v_i^T), Q_i = E_i^T Jv_i.
+//
+// Input Jacobians at a zero residual (x on every ray, as for the true point of a design study):
+//    reprojection: dr/dp = -W, dr/dk = W dp^/dk;
+//    ray distance: dr/dp = W (beta_i = 0 kills the derivatives of M and of the basis: dbeta/dp = M),
+//                  dr/dk = W M^-1 dbeta/dk, dbeta_i/dk = E_i^T dc_i/dk - s_i E_i^T dv_i/dk.
+// Away from a zero residual these are the Gauss-Newton parts only; the propagator then differentiates the
+// gradient numerically (see propagation.cpp).
+#ifndef OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_PROBLEM_HPP
+#define OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_PROBLEM_HPP
+
+#include <vector>
+
+#include "opencv2/stereo_uncertainty/models.hpp"
+#include "opencv2/stereo_uncertainty/triangulation.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+//! One view's ray for one observation, with what the ray-distance cost needs.
+struct ViewRay
+{
+    Vec3d c, v;
+    Matx23d Et;   //!< rows: an orthonormal basis of the plane perpendicular to v
+    Matx22d P, Q; //!< E^T Jc and E^T Jv: d(beta)/d(p) = P - s Q
+    std::vector<double> dParams;  //!< d(c, v)/dk, 6 x numParams row-major (only when asked for)
+};
+
+class TriangulationProblem
+{
+public:
+    /** Back-projects the 2N stacked image points p. `cost` is COST_REPROJECTION or COST_RAY_DISTANCE;
+    `whiten` is W = Lp^-1 (2N x 2N). With `withParamJacobians` the rays' d(c, v)/dk are kept for
+    inputJacobians(). Returns a #Status (the first back-projection failure). */
+    int init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
+             bool withParamJacobians = false);
+
+    //! Least-squares closest point to all rays; STATUS_PARALLEL_RAYS when it is not determined.
+    int midpoint(Vec3d& x) const;
+
+    /** Whitened residual r (2N) and, if Rx is not null, dr/dx (2N x 3 CV_64F) at x. False where the cost is
+    undefined (a view cannot project x; M_i singular). */
+    bool residual(const Vec3d& x, Mat& r, Mat* Rx) const;
+
+    /** dr/dp (2N x 2N) and, if Rk is not null, dr/dk (2N x numParams) at x: exact at a zero residual, the
+    Gauss-Newton parts otherwise (see the file comment). Rk needs init(..., withParamJacobians = true). */
+    bool inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) const;
+
+    //! Whether x lies beyond the start of every ray (in front of every view).
+    bool inFrontOfAllViews(const Vec3d& x) const;
+
+    int numViews() const { return (int)rays_.size(); }
+    int cost() const { return cost_; }
+
+private:
+    const ImageFormationModel* model_ = nullptr;
+    int cost_ = COST_REPROJECTION;
+    Mat whiten_;
+    const double* p_ = nullptr;
+    std::vector<ViewRay> rays_;
+};
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_PROBLEM_HPP

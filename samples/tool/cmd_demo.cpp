@@ -3,8 +3,10 @@
 //
 // `demo`: the main job. On a built-in system, project points of the working volume, add Gaussian image
 // noise, triangulate every noisy observation, and print the error of the 3D points (bias and sigma per axis).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "options.hpp"
@@ -12,6 +14,29 @@
 namespace su_tool {
 
 using namespace cv::stereo_uncertainty;
+
+/** The x-range of the field that every view sees at depth z (y = 0, world frame), scanned in steps of z/1000;
+false when no view sees a common point there. */
+static bool commonFieldAtDepth(const ImageFormationModel& model, double z, double& xmin, double& xmax)
+{
+    xmin = std::numeric_limits<double>::infinity();
+    xmax = -xmin;
+    for (double x = -2 * z; x <= 2 * z; x += z / 1000)
+    {
+        bool seen = true;
+        for (int i = 0; i < model.numViews() && seen; ++i)
+        {
+            cv::Vec2d p;
+            seen = model.projectPoint(i, cv::Vec3d(x, 0, z), p) == STATUS_OK && model.isInImage(i, cv::Point2d(p[0], p[1]));
+        }
+        if (seen)
+        {
+            xmin = std::min(xmin, x);
+            xmax = std::max(xmax, x);
+        }
+    }
+    return xmin <= xmax;
+}
 
 int cmdDemo(int argc, char** argv)
 {
@@ -33,10 +58,10 @@ int cmdDemo(int argc, char** argv)
     const ImageFormationModel& model = *calib.model;
     const int n = model.numViews();
 
-    // Points on the axis between the views and toward the edge of the common field, over the working range.
+    // Points at the centre and near the edge (80% of the half-width) of the common field, over the working
+    // range: 1000-3000 mm for a rig, 10-40 mm for an endoscope (a model without a closed-form forward map).
     const bool endoscope = !model.hasExplicitForward();
     const double zs[3] = {endoscope ? 10.0 : 1000.0, endoscope ? 25.0 : 2000.0, endoscope ? 40.0 : 3000.0};
-    const double xc = endoscope ? 0.0 : 100.0;  // the paper rig's cameras are centred at x = 0 and 200 mm
     std::cout << "stereo_uncertainty demo: " << opts.str("calib") << ", sigma_p = " << sigma << " px, " << trials
               << " noisy observations per point, seed " << opts.str("seed") << "\n\n";
     std::cout << cv::format("%-28s %-9s %10s %10s %10s   %9s %9s %9s\n", "true point (mm)", "status", "bias x",
@@ -44,9 +69,15 @@ int cmdDemo(int argc, char** argv)
     cv::RNG rng((uint64_t)opts.integer("seed"));
     const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, cv::Mat(1, 1, CV_64F, cv::Scalar(sigma * sigma)));
     for (double z : zs)
-        for (double edge : {0.0, 0.12})
+        for (double edge : {0.0, 0.8})
         {
-            const cv::Vec3d X(xc + edge * z, edge * z, z);
+            double xmin, xmax;
+            if (!commonFieldAtDepth(model, z, xmin, xmax))
+            {
+                std::cout << cv::format("z = %-24g no point at this depth is seen by every view\n", z);
+                break;
+            }
+            const cv::Vec3d X(0.5 * (xmin + xmax) + edge * 0.5 * (xmax - xmin), 0, z);
             cv::Mat clean(1, 2 * n, CV_64F);
             int st = STATUS_OK;
             for (int i = 0; i < n && st == STATUS_OK; ++i)

@@ -45,18 +45,14 @@ Table readCsvTable(const std::string& path, const std::vector<std::string>& colu
     std::vector<int> index(columns.size(), -1);
     for (size_t j = 0; j < header.size(); ++j)
     {
-        bool known = false;
         for (size_t c = 0; c < columns.size(); ++c)
             if (header[j] == columns[c])
             {
                 if (index[c] >= 0)
                     throw UsageError(path + ":" + std::to_string(lineNo) + ": column '" + header[j] + "' appears twice");
                 index[c] = (int)j;
-                known = true;
             }
-        if (!known)
-            throw UsageError(path + ":" + std::to_string(lineNo) + ": unexpected column '" + header[j] +
-                             "', expected the columns " + expected);
+        // Other columns (an id, the status written by `project`) are the user's: not read.
     }
     for (size_t c = 0; c < columns.size(); ++c)
         if (index[c] < 0)

@@ -20,9 +20,9 @@ struct Table
     std::vector<std::vector<double>> rows;
 };
 
-/** Reads a CSV file with a header line. Every requested column must be present (any order, other columns
-are an error too, so a typo is caught); every cell must be a number. Blank lines are skipped. Errors name
-the file, the line and the column. */
+/** Reads a CSV file with a header line. Every requested column must be present, in any order; other columns
+(an id, the status column that `project` writes) are ignored. Every requested cell must be a number. Blank
+lines are skipped. Errors name the file, the line and the column. */
 Table readCsvTable(const std::string& path, const std::vector<std::string>& columns);
 
 /** Output format from the file name: "csv", "yml", "json" or "xml"; anything else is a UsageError. */

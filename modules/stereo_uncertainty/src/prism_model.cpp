@@ -73,6 +73,7 @@ struct Channel
     Eigen::Matrix<double, 10, 2> poly;  // cubic map (tan_x, tan_y) of a ray direction -> pixel
     double tanMin[2], tanMax[2];    // range of the fit's directions (the start is clamped to it)
     V2 centrePixel;                 // centre of the view's half of the image
+    double sceneSide;               // sign of n.x - d of plane 2 on the side the rays leave to
 };
 
 // The monomials of the cubic start map.
@@ -129,6 +130,7 @@ public:
 private:
     void setGeometry(const Geometry& g);
     void buildStart(int view);
+    int aim(int view, const V3& x, V2& p, V3& c, V3& v) const;
     static void checkView(int view)
     {
         CV_CheckGE(view, 0, "view must be 0 or 1 (the prism model has two views)");
@@ -178,7 +180,11 @@ static Plane makePlane(const Vec3d& normal, double offset, const char* normalFie
                  format("PrismModel::Geometry::%s must be a unit normal (|n| = 1 to 1e-9), got (%g, %g, %g) of length %.12g",
                         normalField, normal[0], normal[1], normal[2], len));
     Plane p;
-    p.n = V3(normal[0], normal[1], normal[2]) / len;
+    p.n = V3(normal[0], normal[1], normal[2]);
+    // Normalize, but leave a normal that is unit to rounding as it is, so that create(getGeometry()) and a
+    // write/read round trip reproduce the model exactly.
+    if (std::abs(len - 1) > 4 * std::numeric_limits<double>::epsilon())
+        p.n /= len;
     p.d = offset;
     if (!(std::abs(p.n.z()) > 1e-9))
         CV_Error(Error::StsBadArg,
@@ -277,6 +283,8 @@ void PrismModelImpl::setGeometry(const Geometry& g)
                             f.status == STATUS_TOTAL_INTERNAL_REFLECTION ? "is totally internally reflected at"
                                                                          : "misses (is parallel to, or starts beyond)",
                             f.surface));
+        const Plane& exitPlane = ch_[view].plane[1];
+        ch_[view].sceneSide = exitPlane.n.dot(v) > 0 ? 1.0 : -1.0;
         buildStart(view);
     }
 }
@@ -639,35 +647,15 @@ static inline Eigen::Matrix<double, 3, 2> perpendicularBasis(const V3& v)
     return B;
 }
 
-int PrismModelImpl::projectPoint(int view, const Vec3d& worldPoint, Vec2d& imagePoint, Matx23d* dPoint,
-                                 double* dParams) const
+// Ray aiming from the pixel p (the start): Gauss-Newton with step halving on b(p) = 0. On STATUS_OK, p is
+// the pixel whose lens-frame ray (c, v) passes through x to 1e-9 mm.
+int PrismModelImpl::aim(int view, const V3& x, V2& p, V3& c, V3& v) const
 {
-    checkView(view);
-    const V3 X(worldPoint[0], worldPoint[1], worldPoint[2]);
-    if (!X.allFinite())
-        return STATUS_INVALID_INPUT;
-    const V3 x = identityE_ ? X : V3(R_ * X + t_);  // lens frame
-    const Channel& ch = ch_[view];
-
-    // Start: the virtual pinhole of the view.
-    const V3 rel = x - ch.centre;
-    if (!(rel.z() > 1e-9 * rel.norm()))
-        return STATUS_BEHIND_VIEW;
-    const double ta = std::min(std::max(rel.x() / rel.z(), ch.tanMin[0]), ch.tanMax[0]);
-    const double tb = std::min(std::max(rel.y() / rel.z(), ch.tanMin[1]), ch.tanMax[1]);
-    V2 p = ch.poly.transpose() * cubicTerms(ta, tb);
-
     typedef Eigen::Matrix<double, 3, L_PIXEL> D;
-    V3 c, v;
     D Dc, Dv;
     TraceFailure f;
     if (!trace<L_PIXEL>(view, p.x(), p.y(), false, c, v, &Dc, &Dv, &f))
-    {
-        // The start is in a region without rays (e.g. totally reflected): start at the view's centre.
-        p = ch.centrePixel;
-        if (!trace<L_PIXEL>(view, p.x(), p.y(), false, c, v, &Dc, &Dv, &f))
-            return f.status;
-    }
+        return f.status;
 
     const int maxIterations = 50, maxHalvings = 40;
     const double stepTol = 1e-10;      // px: stop when the Newton step is below this
@@ -724,10 +712,11 @@ int PrismModelImpl::projectPoint(int view, const Vec3d& worldPoint, Vec2d& image
             failStatus = lastFailure;
             break;
         }
-        // Creeping along the edge of the totally reflected region: the point is seen only through it.
-        if (lambda < 1e-6 && lastFailure == STATUS_TOTAL_INTERNAL_REFLECTION)
+        // Creeping along the edge of the totally reflected region (or of the region whose rays miss a
+        // plane): the point could be seen only through it.
+        if (lambda < 1e-6 && (lastFailure == STATUS_TOTAL_INTERNAL_REFLECTION || lastFailure == STATUS_MISSED_SURFACE))
         {
-            failStatus = STATUS_TOTAL_INTERNAL_REFLECTION;
+            failStatus = lastFailure;
             break;
         }
         if (rn == 0)
@@ -735,10 +724,55 @@ int PrismModelImpl::projectPoint(int view, const Vec3d& worldPoint, Vec2d& image
     }
     if (!converged)
         return failStatus;
+    return STATUS_OK;
+}
+
+int PrismModelImpl::projectPoint(int view, const Vec3d& worldPoint, Vec2d& imagePoint, Matx23d* dPoint,
+                                 double* dParams) const
+{
+    checkView(view);
+    const V3 X(worldPoint[0], worldPoint[1], worldPoint[2]);
+    if (!X.allFinite())
+        return STATUS_INVALID_INPUT;
+    const V3 x = identityE_ ? X : V3(R_ * X + t_);  // lens frame
+    const Channel& ch = ch_[view];
+
+    // Every ray of the view leaves plane 2 into the half-space on its scene side: a point elsewhere
+    // (behind the lens, between the lens and the prism, inside the prism) is behind the view.
+    const Plane& exitPlane = ch.plane[1];
+    if (!(ch.sceneSide * (exitPlane.n.dot(x) - exitPlane.d) > 0))
+        return STATUS_BEHIND_VIEW;
+    // Start: the virtual pinhole of the view.
+    const V3 rel = x - ch.centre;
+    if (!(rel.z() > 1e-9 * rel.norm()))
+        return STATUS_BEHIND_VIEW;
+    const double ta = std::min(std::max(rel.x() / rel.z(), ch.tanMin[0]), ch.tanMax[0]);
+    const double tb = std::min(std::max(rel.y() / rel.z(), ch.tanMin[1]), ch.tanMax[1]);
+    V2 p = ch.poly.transpose() * cubicTerms(ta, tb);
+
+    V3 c, v;
+    const V2 start = p;
+    int status = aim(view, x, p, c, v);
+    if (status != STATUS_OK && (start - ch.centrePixel).norm() > 1)
+    {
+        // A start without a ray (e.g. in the totally reflected corners) or a poor one (a point near the edge
+        // of the field): try again from the view's centre pixel, and report that attempt's outcome.
+        p = ch.centrePixel;
+        status = aim(view, x, p, c, v);
+    }
+    if (status != STATUS_OK)
+        return status;
     if (!(v.dot(x - c) > 0))
         return STATUS_BEHIND_VIEW;
     if (!inChannel(view, p.x()))
-        return STATUS_WRONG_CHANNEL;
+    {
+        // A pixel on the split itself comes back within the iteration's precision of it, on either side:
+        // within splitTol it belongs to the view (and is moved onto the view's side).
+        const double splitTol = 1e-9;  // px, the ray-aiming precision with a margin
+        if (std::abs(p.x() - g_.uSplit) > splitTol)
+            return STATUS_WRONG_CHANNEL;
+        p.x() = view == 0 ? std::nextafter(g_.uSplit, -HUGE_VAL) : g_.uSplit;
+    }
     imagePoint = Vec2d(p.x(), p.y());
 
     if (dPoint || dParams)

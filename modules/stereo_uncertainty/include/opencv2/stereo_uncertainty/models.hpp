@@ -261,7 +261,8 @@ lie outside the sensor: see isInImage()), or:
 - STATUS_BEHIND_VIEW when the point is not in front of the view's virtual centre, or lies before the exit
   point c along the converged ray (e.g. inside the prism);
 - STATUS_WRONG_CHANNEL when the pixel whose ray passes through the point is on the other side of the split
-  (the point is seen, if at all, by the other view only);
+  (the point is seen, if at all, by the other view only). A pixel within 1e-9 px of the split (the
+  iteration's precision) counts as the view's and is returned on its side;
 - STATUS_TOTAL_INTERNAL_REFLECTION when the iteration is stopped at the edge of the totally reflected
   region (the point could only be seen through it: no pixel of the view images it);
 - STATUS_NO_CONVERGENCE otherwise (e.g. far outside the field). No wrong pixel is ever returned.
@@ -323,10 +324,10 @@ camera:
 glass_index: 1.5168
 view0:
   plane1: { normal: [ 0., 0., 1. ], d: 0.8 }   # unit normal (lens frame), offset d (mm)
-  plane2: { normal: [ -0.6156614753256583, 0., 0.7880107536067219 ], d: 1.8124247332955604 }
+  plane2: { normal: [ -6.1566147532565818e-01, 0., 7.8801075360672201e-01 ], d: 1.8124247332954604e+00 }
 view1:
   plane1: { normal: [ 0., 0., 1. ], d: 0.8 }
-  plane2: { normal: [ 0.6156614753256583, 0., 0.7880107536067219 ], d: 1.8124247332955604 }
+  plane2: { normal: [ 6.1566147532565818e-01, 0., 7.8801075360672201e-01 ], d: 1.8124247332954604e+00 }
 lens_from_world:             # optional, default identity: x_lens = R x_world + t
   rvec: [ 0., 0., 0. ]       # rotation vector of R, rad
   tvec: [ 0., 0., 0. ]       # t, mm

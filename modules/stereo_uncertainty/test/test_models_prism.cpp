@@ -7,8 +7,12 @@
 // finite differences, the other direction of the map).
 #include "test_precomp.hpp"
 
+#include <algorithm>
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
+
+#include "opencv2/core/utility.hpp"
 
 namespace opencv_test {
 namespace {
@@ -830,6 +834,36 @@ TEST(StereoUncertainty_PrismModel, sampleFileIsTheCanonicalModel)
     Ptr<PrismModel> m = PrismModel::create(perturbedGeometry());
     m->read(fs.root());
     expectSameGeometry(PrismModel::Geometry(), m->getGeometry());
+}
+
+TEST(StereoUncertainty_PrismModel, calibrationFiles)
+{
+    // The io.hpp entry points know the prism model: the built-in name, the sample file, and a write/read
+    // round trip of a calibration with a parameter covariance in paramNames() order.
+    const std::vector<String> names = builtinModelNames();
+    EXPECT_NE(names.end(), std::find(names.begin(), names.end(), String("paper-endoscope")));
+    Ptr<PrismModel> builtin = builtinModel("paper-endoscope").dynamicCast<PrismModel>();
+    ASSERT_FALSE(builtin.empty());
+    expectSameGeometry(PrismModel::Geometry(), builtin->getGeometry());
+
+    Ptr<PrismModel> sample = readCalibration(dataPath("paper_endoscope.yml")).model.dynamicCast<PrismModel>();
+    ASSERT_FALSE(sample.empty());
+    expectSameGeometry(PrismModel::Geometry(), sample->getGeometry());
+
+    Calibration c;
+    c.model = PrismModel::create(perturbedGeometry());
+    Mat cov = Mat::zeros(26, 26, CV_64F);
+    for (int i = 0; i < 26; ++i)
+        cov.at<double>(i, i) = 1e-6 * (i + 1);
+    c.paramCovariance = cov;
+    const std::string file = tempfile(".json");
+    writeCalibration(file, c);
+    const Calibration r = readCalibration(file);
+    std::remove(file.c_str());
+    Ptr<PrismModel> rm = r.model.dynamicCast<PrismModel>();
+    ASSERT_FALSE(rm.empty());
+    expectSameGeometry(perturbedGeometry(), rm->getGeometry());
+    EXPECT_EQ(0, norm(cov, r.paramCovariance, NORM_INF));
 }
 
 }  // namespace

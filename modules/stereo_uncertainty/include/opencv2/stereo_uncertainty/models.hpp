@@ -258,13 +258,17 @@ virtual pinhole (the least-squares centre of the view's rays, precomputed at con
 map from ray direction to pixel fitted on a grid of the view's pixels) and stops when the Newton step is
 below 1e-10 px, accepting only a residual below 1e-9 mm. It returns STATUS_OK with the pixel (which may
 lie outside the sensor: see isInImage()), or:
-- STATUS_BEHIND_VIEW when the point is not in front of the view's virtual centre, or lies before the exit
-  point c along the converged ray (e.g. inside the prism);
+- STATUS_BEHIND_VIEW when the point is not on the scene side of the view's plane 2 (every ray of the view
+  leaves into that half-space: a point behind the lens, between the lens and the prism, inside the prism or
+  behind the extended face is never seen), not in front of the view's virtual centre, or before the exit
+  point c along the converged ray;
 - STATUS_WRONG_CHANNEL when the pixel whose ray passes through the point is on the other side of the split
   (the point is seen, if at all, by the other view only). A pixel within 1e-9 px of the split (the
   iteration's precision) counts as the view's and is returned on its side;
-- STATUS_TOTAL_INTERNAL_REFLECTION when the iteration is stopped at the edge of the totally reflected
-  region (the point could only be seen through it: no pixel of the view images it);
+- STATUS_TOTAL_INTERNAL_REFLECTION (STATUS_MISSED_SURFACE) when the iteration is stopped at the edge of
+  the totally reflected region (of the region whose rays miss a plane, e.g. rays that would leave the glass
+  past the prism's edge, far outside the field): the point could only be seen through it, no pixel of the
+  view images it;
 - STATUS_NO_CONVERGENCE otherwise (e.g. far outside the field). No wrong pixel is ever returned.
 
 **Jacobians**, all analytic: backprojectPoint gives d(c,v)/d(u,v) (6x2) and d(c,v)/dk (6 x 26; the

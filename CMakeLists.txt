@@ -25,6 +25,8 @@ endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Boost.Math (header-only, Debian libboost-math-dev): chi-squared and normal distributions.
+find_package(Boost 1.71 REQUIRED)
 find_package(Threads REQUIRED)
 if(SU_BUILD_TESTS)
   find_package(GTest REQUIRED)

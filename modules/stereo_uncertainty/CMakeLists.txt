@@ -5,10 +5,21 @@
 set(the_description "Error estimation of stereoscopic measuring systems (Gorevoy et al. 2018)")
 
 if(COMMAND ocv_define_module)
+  # perf/ holds Google Benchmark programs (one BENCHMARK_MAIN each) for the standalone build, not opencv_ts
+  # perf tests: OpenCV would link them all into one opencv_perf_stereo_uncertainty and fail. So this module
+  # has no OpenCV perf target, whatever BUILD_PERF_TESTS says (the variable is shadowed in this directory
+  # only; the other modules keep their perf tests).
+  if(NOT OPENCV_INITIAL_PASS AND BUILD_PERF_TESTS)
+    message(STATUS "stereo_uncertainty: no opencv_perf_stereo_uncertainty; its benchmarks (perf/, Google "
+                   "Benchmark) are built by the module's standalone build (SU_BUILD_BENCHMARKS)")
+    set(BUILD_PERF_TESTS OFF)
+  endif()
   # In OpenCV's initial pass ocv_define_module only registers the module and returns from this file.
   ocv_define_module(stereo_uncertainty opencv_core opencv_calib3d WRAP python)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   get_target_property(_su_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  find_package(Boost 1.71 REQUIRED)  # Boost.Math, header-only
+  list(APPEND _su_eigen_inc ${Boost_INCLUDE_DIRS})
   foreach(_t ${the_module} opencv_test_stereo_uncertainty opencv_perf_stereo_uncertainty)
     if(TARGET ${_t})
       target_include_directories(${_t} SYSTEM PRIVATE ${_su_eigen_inc})
@@ -25,7 +36,7 @@ add_library(opencv_stereo_uncertainty SHARED ${_su_sources} ${_su_headers})
 target_include_directories(opencv_stereo_uncertainty
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(opencv_stereo_uncertainty PUBLIC ${OpenCV_LIBS} PRIVATE Eigen3::Eigen)
+target_link_libraries(opencv_stereo_uncertainty PUBLIC ${OpenCV_LIBS} PRIVATE Eigen3::Eigen Boost::headers)
 target_include_directories(opencv_stereo_uncertainty SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Hidden visibility as in OpenCV's own build: only CV_EXPORTS symbols are exported.
 target_compile_definitions(opencv_stereo_uncertainty PRIVATE CVAPI_EXPORTS)

@@ -112,6 +112,34 @@ Mat expandImagePointCov(InputArray cov, int numViews, const char* what)
                                       what, n, n, n, describe(m).c_str()));
 }
 
+Mat squareRoot(const Mat& S)
+{
+    const int n = S.rows;
+    std::vector<int> idx;
+    for (int i = 0; i < n; ++i)
+        if (S.at<double>(i, i) > 0)
+            idx.push_back(i);
+    const int m = (int)idx.size();
+    Eigen::MatrixXd B(m, m);
+    for (int a = 0; a < m; ++a)
+        for (int b = 0; b < m; ++b)
+            B(a, b) = S.at<double>(idx[a], idx[b]);
+    Eigen::MatrixXd Lb;
+    Eigen::LLT<Eigen::MatrixXd> llt(B);
+    if (llt.info() == Eigen::Success)
+        Lb = llt.matrixL();
+    else
+    {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B);
+        Lb = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
+    }
+    Mat L = Mat::zeros(n, n, CV_64F);
+    for (int a = 0; a < m; ++a)
+        for (int b = 0; b < m; ++b)
+            L.at<double>(idx[a], idx[b]) = Lb(a, b);
+    return L;
+}
+
 Mat whitener(const Mat& S)
 {
     const int n = S.rows;

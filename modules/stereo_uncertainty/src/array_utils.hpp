@@ -34,6 +34,12 @@ Mat expandImagePointCov(InputArray cov, int numViews, const char* what);
 |W e|^2 = e^T S^-1 e. S must already be checked positive definite. */
 Mat whitener(const Mat& S);
 
+/** A square root L of a symmetric positive semi-definite S (L L^T = S): the lower Cholesky factor of the
+block of components with non-zero variance, embedded with zero rows and columns for the components of zero
+variance; if that block is only semi-definite (perfect correlation), the symmetric square root from its
+eigen-decomposition (negative rounding-level eigenvalues clipped to zero). */
+Mat squareRoot(const Mat& S);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -31,6 +31,7 @@ public:
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
     int getCost() const CV_OVERRIDE { return cost_; }
     Mat getImagePointCov() const CV_OVERRIDE { return cov_.clone(); }
+    Params getParams() const CV_OVERRIDE { return params_; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.Triangulator"; }
 
     int triangulatePoint(const double* imagePoints, Vec3d& worldPoint,

@@ -5,6 +5,7 @@
 
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "opencv2/stereo_uncertainty/triangulation.hpp"
+#include "opencv2/stereo_uncertainty/propagation.hpp"
 #include "opencv2/stereo_uncertainty/io.hpp"
 
 /**
@@ -41,6 +42,7 @@ model).
 @{
     @defgroup stereo_uncertainty_models Image formation models
     @defgroup stereo_uncertainty_triangulation Triangulation
+    @defgroup stereo_uncertainty_propagation Error propagation: linearization, unscented transform, Monte Carlo
     @defgroup stereo_uncertainty_io Calibration files
 @}
 */

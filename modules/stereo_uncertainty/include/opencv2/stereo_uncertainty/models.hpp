@@ -162,47 +162,93 @@ public:
 
 /** @brief N-view rig of pinhole cameras with OpenCV's distortion model, eq. (1) of @cite Gorevoy2018.
 
-View i maps a world point X (mm) to the camera frame x = R_i X + t_i (viewFromWorld), projects it
-centrally to (x/z, y/z), distorts it with OpenCV's model (the same as cv::projectPoints: radial k1..k6,
-tangential p1 p2, thin prism s1..s4, tilt taux tauy) and applies the camera matrix
-[fx skew cx; 0 fy cy; 0 0 1]. With skew = 0 projectPoint() equals cv::projectPoints (which ignores the
-skew entry of the camera matrix). The inverse map undoes the camera matrix, inverts the distortion by
-Newton's method to convergence (a pixel that does not converge gets STATUS_NO_CONVERGENCE) and returns the
-ray from the projection centre -R_i^T t_i.
+**Forward map** of view i (exactly cv::projectPoints, OpenCV 4.x formula order):
+1. camera frame: \f$(x_c, y_c, z_c) = R_i X + t_i\f$ (viewFromWorld; X world frame, mm). A point with
+   \f$z_c \le 0\f$ (at or behind the plane of the projection centre, or so close to it that \f$x_c/z_c\f$
+   overflows) gives STATUS_BEHIND_VIEW, and no pixel;
+2. central projection \f$x = x_c/z_c,\ y = y_c/z_c\f$, \f$r^2 = x^2 + y^2\f$;
+3. distortion: \f$x'' = x\frac{1 + k_1 r^2 + k_2 r^4 + k_3 r^6}{1 + k_4 r^2 + k_5 r^4 + k_6 r^6}
+   + 2p_1xy + p_2(r^2 + 2x^2) + s_1r^2 + s_2r^4\f$,
+   \f$y'' = y\frac{\dots}{\dots} + p_1(r^2 + 2y^2) + 2p_2xy + s_3r^2 + s_4r^4\f$;
+4. tilted sensor: \f$(x_d, y_d, 1) \propto T(\tau_x, \tau_y)\,(x'', y'', 1)^T\f$ with OpenCV's tilt matrix
+   (calib3d's CALIB_TILTED_MODEL; identity when \f$\tau_x = \tau_y = 0\f$);
+5. pixels: \f$u = f_x x_d + s\,y_d + c_x,\ v = f_y y_d + c_y\f$, s the skew A(0,1). cv::projectPoints ignores
+   the skew, so the two agree (to rounding) when s = 0.
 
-**Parameter vector k.** View-major; for view i a block of 5 + n_i + 6 values, n_i its number of
-distortion coefficients (4, 5, 8, 12 or 14):
+Missing trailing coefficients are zero (a 5-coefficient vector is k1 k2 p1 p2 k3).
+
+**Inverse map** (backprojectPoint): undo the camera matrix (and skew), undo the tilt (an exact homography),
+then invert the distortion by Newton's method with its analytic 2x2 Jacobian, started at the distorted point.
+The solution is accepted when its residual is below 1e-11 px (or a few ulps of the normalized coordinates, if
+larger), the distortion Jacobian has a positive determinant there and the radial factor is positive (the
+branch of the distortion that contains the image centre). Anything else (an iteration that oscillates,
+diverges, or lands on a fold of a strong distortion; typically pixels far outside the image) gives
+STATUS_NO_CONVERGENCE, never a wrong ray. The ray is \f$c = -R_i^T t_i\f$ (the projection centre, world
+frame, mm), \f$v = \mathrm{normalize}(R_i^T (x_u, y_u, 1)^T)\f$.
+
+**Jacobians.** All analytic. projectPoint: d(u,v)/dX (2x3) and d(u,v)/dk (2 x numParams(), zero outside
+the block of the view). backprojectPoint: d(c,v)/d(u,v) (6x2; the rows of c are zero) and d(c,v)/dk
+(6 x numParams()), through the implicit function theorem at the converged undistorted point.
+
+**Parameter vector k.** View-major; view i owns the block of 5 + n_i + 6 values starting at paramOffset(i),
+n_i its number of distortion coefficients (0 when the view has none, else 4, 5, 8, 12 or 14):
 `view<i>.fx, .fy, .cx, .cy, .skew` (px), then the distortion coefficients in OpenCV's order
-`.k1 .k2 .p1 .p2 [.k3 [.k4 .k5 .k6 [.s1 .s2 .s3 .s4 [.taux .tauy]]]]`, then the rotation vector of R_i
-`.rx .ry .rz` (rad, cv::Rodrigues) and `.tx .ty .tz` (mm). For a rig from cv::stereoCalibrate the pose of
-view 0 is the identity and stays so unless Sigma_k says otherwise.
+`.k1 .k2 .p1 .p2 [.k3 [.k4 .k5 .k6 [.s1 .s2 .s3 .s4 [.taux .tauy]]]]` (dimensionless; tau in rad), then the
+rotation vector of R_i `.rx .ry .rz` (rad, cv::Rodrigues) and `.tx .ty .tz` (mm). For a rig from
+cv::stereoCalibrate the pose of view 0 is the identity and stays so unless Sigma_k says otherwise.
+A rotation given as a 3x3 matrix is stored as its rotation vector (cv::Rodrigues) and turned back into a
+matrix, so that the model equals withParams(getParams()) exactly.
+
+**Image.** isInImage(): u in [-0.5, width-0.5] and v in [-0.5, height-0.5]; a view whose image size is 0x0
+(unknown) accepts every finite pixel.
+
+**File format** (Algorithm::write() / read(); read() reads the node it is given, e.g. the file root, and
+throws naming the offending node, e.g. "views[1].camera_matrix must be a 3x3 CV_64F matrix, got 2x3"):
+@code{.yaml}
+model: "pinhole_rig"
+views:                       # one map per view, in view order
+  - image_width: 1600        # px (0 with image_height 0: unknown)
+    image_height: 1200
+    camera_matrix: !!opencv-matrix           # 3x3 [fx skew cx; 0 fy cy; 0 0 1], px
+    distortion_coefficients: !!opencv-matrix # 1xn, n in {0,4,5,8,12,14}; may be absent (none)
+    rotation: !!opencv-matrix                # 3x3 R_i (world -> view), or instead
+    # rotation_vector: !!opencv-matrix       # 3x1 rotation vector of R_i, rad
+    translation: !!opencv-matrix             # 3x1 t_i, mm: x_i = R_i X + t_i
+@endcode
+write() emits `rotation`. Matrices may also be given as plain sequences of numbers (row-major).
+
+**Thread safety.** Immutable after creation (read() excepted); all const methods may be called
+concurrently. projectPoint() and backprojectPoint() do not allocate.
  */
 class CV_EXPORTS_W PinholeRigModel : public ImageFormationModel
 {
 public:
     /** @brief A two-camera rig from cv::stereoCalibrate's outputs, in its argument order and meaning.
 
-    The world frame is camera 1's frame (view 0).
-    @param cameraMatrix1 3x3 camera matrix of camera 1 (view 0), px; A(0,1) is the skew.
+    The world frame is camera 1's frame (view 0, pose identity).
+    @param cameraMatrix1 3x3 camera matrix of camera 1 (view 0), px, CV_64F or CV_32F: [fx s cx; 0 fy cy; 0 0 1]
+    with fx, fy > 0; A(0,1) is the skew s.
     @param distCoeffs1 distortion of camera 1: 4, 5, 8, 12 or 14 coefficients (row or column), or empty for none.
     @param cameraMatrix2 3x3 camera matrix of camera 2 (view 1).
     @param distCoeffs2 distortion of camera 2.
-    @param imageSize size of both images, px.
+    @param imageSize size of both images, px (Size() for unknown).
     @param R 3x3 rotation (or 3x1 rotation vector) from camera-1 coordinates to camera-2 coordinates.
     @param T 3x1 translation, mm: x2 = R x1 + T.
-    @throws cv::Exception naming the argument when a shape is wrong, R is not a rotation to 1e-6, or a
-    focal length is not positive.
+    @throws cv::Exception naming the argument when a shape is wrong, a value is not finite, R is not a rotation
+    to 1e-6 (|R^T R - I| and det R), a focal length is not positive or the distortion length is invalid.
      */
     CV_WRAP static Ptr<PinholeRigModel> create(InputArray cameraMatrix1, InputArray distCoeffs1,
                                                InputArray cameraMatrix2, InputArray distCoeffs2,
                                                const Size& imageSize, InputArray R, InputArray T);
 
     /** @brief An N-view rig (N >= 1; triangulation needs N >= 2).
-    @param cameraMatrices N 3x3 camera matrices, px.
-    @param distCoeffs N distortion vectors (4, 5, 8, 12 or 14 coefficients, or empty).
-    @param imageSizes N image sizes, px.
+    @param cameraMatrices N 3x3 camera matrices, px (vector<Mat> or vector<Matx33d>).
+    @param distCoeffs N distortion vectors (4, 5, 8, 12 or 14 coefficients, or empty), or an empty list for no
+    distortion in any view.
+    @param imageSizes N image sizes, px, or an empty vector for unknown sizes.
     @param rvecs N rotation vectors (3x1) or matrices (3x3) of R_i, world -> view i.
     @param tvecs N translations t_i (3x1, mm): x_i = R_i X + t_i.
+    @throws cv::Exception naming the entry (e.g. "rvecs[1]") as for create().
      */
     CV_WRAP static Ptr<PinholeRigModel> createMultiView(InputArrayOfArrays cameraMatrices,
                                                         InputArrayOfArrays distCoeffs,
@@ -212,12 +258,14 @@ public:
     //! An empty rig (no views), to be filled by read().
     CV_WRAP static Ptr<PinholeRigModel> create();
 
-    //! Camera matrix of a view, 3x3 CV_64F.
+    //! Camera matrix of a view, 3x3 CV_64F [fx skew cx; 0 fy cy; 0 0 1], px.
     CV_WRAP virtual Mat cameraMatrix(int view) const = 0;
-    //! Distortion coefficients of a view, 1 x n CV_64F (n = 0, 4, 5, 8, 12 or 14).
+    //! Distortion coefficients of a view, 1 x n CV_64F (n = 4, 5, 8, 12 or 14), or an empty Mat for none.
     CV_WRAP virtual Mat distCoeffs(int view) const = 0;
     //! Pose of a view: x_view = R X_world + t; R 3x3 CV_64F, t 3x1 CV_64F (mm).
     CV_WRAP virtual void getPose(int view, OutputArray R, OutputArray t) const = 0;
+    //! Index in k of the first parameter of a view (its fx); the view's block has 11 + n_i entries.
+    CV_WRAP virtual int paramOffset(int view) const = 0;
 };
 
 /** @brief The single-sensor stereo prism endoscope: a non-central ray-tracing model, eq. (2) of

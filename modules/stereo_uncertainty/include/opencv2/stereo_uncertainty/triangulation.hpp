@@ -72,6 +72,8 @@ public:
     CV_WRAP virtual int getCost() const = 0;
     //! Sigma_p as a full 2N x 2N CV_64F matrix.
     CV_WRAP virtual Mat getImagePointCov() const = 0;
+    //! The parameters it was created with.
+    CV_WRAP virtual Triangulator::Params getParams() const = 0;
 
     /** @brief Triangulates one point (the core, used in hot loops).
     @param imagePoints the 2N stacked image points (u0, v0, u1, v1, ...), px.

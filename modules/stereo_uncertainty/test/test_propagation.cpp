@@ -1,0 +1,489 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "test_precomp.hpp"
+
+namespace opencv_test {
+namespace {
+
+using namespace cv::stereo_uncertainty;
+
+/** A user's own model: two affine ("orthographic") views p_i = A_i X + b_i. Triangulation with the reprojection
+cost is then linear in p (and in b), so linearization and the unscented transform must give the exact
+covariance. k = (b_0, b_1) (4 values, px): the only parameters, so that calibration error also stays linear. */
+class AffineRig CV_FINAL : public ImageFormationModel
+{
+public:
+    AffineRig(const Matx23d& A0, const Matx23d& A1, const Vec4d& b) : b_(b) { A_[0] = A0; A_[1] = A1; }
+    int numViews() const CV_OVERRIDE { return 2; }
+    Size imageSize(int) const CV_OVERRIDE { return Size(); }
+    bool isInImage(int, const Point2d&) const CV_OVERRIDE { return true; }
+    bool hasExplicitForward() const CV_OVERRIDE { return true; }
+    int numParams() const CV_OVERRIDE { return 4; }
+    std::vector<String> paramNames() const CV_OVERRIDE { return {"b0u", "b0v", "b1u", "b1v"}; }
+    void getParams(OutputArray k) const CV_OVERRIDE { Mat(b_).copyTo(k); }
+    Ptr<ImageFormationModel> withParams(InputArray k) const CV_OVERRIDE
+    {
+        Mat m = k.getMat();
+        return makePtr<AffineRig>(A_[0], A_[1], Vec4d(m.at<double>(0), m.at<double>(1), m.at<double>(2), m.at<double>(3)));
+    }
+    int projectPoint(int view, const Vec3d& X, Vec2d& p, Matx23d* dX, double* dk) const CV_OVERRIDE
+    {
+        p = A_[view] * X + Vec2d(b_[2 * view], b_[2 * view + 1]);
+        if (dX) *dX = A_[view];
+        if (dk)
+            for (int r = 0; r < 2; ++r)
+                for (int j = 0; j < 4; ++j)
+                    dk[r * 4 + j] = (j == 2 * view + r) ? 1.0 : 0.0;
+        return STATUS_OK;
+    }
+    int backprojectPoint(int view, const Vec2d& p, Ray& ray, Matx<double, 6, 2>* dP, double* dk) const CV_OVERRIDE
+    {
+        // The ray: the line {X : A X + b = p}, direction the null vector of A, origin the point of that line
+        // nearest the origin moved 1e4 back along the direction (so every test point is in front of it).
+        const Matx23d& A = A_[view];
+        const Vec3d dir = normalize(Vec3d(A(0, 0), A(0, 1), A(0, 2)).cross(Vec3d(A(1, 0), A(1, 1), A(1, 2))));
+        const Matx32d Apinv = A.t() * (A * A.t()).inv();
+        const Vec3d c0 = Apinv * (p - Vec2d(b_[2 * view], b_[2 * view + 1]));
+        ray.c = c0 - 1e4 * dir;
+        ray.v = dir;
+        if (dP)
+        {
+            *dP = Matx<double, 6, 2>::zeros();
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 2; ++c)
+                    (*dP)(r, c) = Apinv(r, c);
+        }
+        if (dk)
+            for (int r = 0; r < 6; ++r)
+                for (int j = 0; j < 4; ++j)
+                    dk[r * 4 + j] = (r < 3 && (j == 2 * view || j == 2 * view + 1)) ? -Apinv(r, j - 2 * view) : 0.0;
+        return STATUS_OK;
+    }
+
+private:
+    Matx23d A_[2];
+    Vec4d b_;
+};
+
+Ptr<ImageFormationModel> affineRig()
+{
+    return makePtr<AffineRig>(Matx23d(100, 0, 10, 0, 100, 0), Matx23d(90, 5, -30, 3, 100, 2), Vec4d(320, 240, 300, 250));
+}
+
+//! Stacked image points of X in every view; asserts every view sees it.
+Mat imagePointsOf(const ImageFormationModel& model, const Vec3d& X)
+{
+    Mat p(1, 2 * model.numViews(), CV_64F);
+    for (int i = 0; i < model.numViews(); ++i)
+    {
+        Vec2d q;
+        CV_Assert(model.projectPoint(i, X, q) == STATUS_OK);
+        p.at<double>(2 * i) = q[0];
+        p.at<double>(2 * i + 1) = q[1];
+    }
+    return p;
+}
+
+double maxAbs(const Mat& a) { return norm(a, NORM_INF); }
+
+TEST(StereoUncertainty_Propagation, linearModelIsExactForLinearizationAndUnscented)
+{
+    // x^ = (A^T W A)^-1 A^T W (p - b): linear, so Sigma_x = (A^T Sigma_p^-1 A)^-1 exactly (eq. (8)), the
+    // calibration part adds G Sigma_k G^T with G = dx^/db = -(A^T W A)^-1 A^T W, and the bias is G_p E[p - p-bar]
+    // + G_b E[k - k-bar]. The UT integrates any linear map exactly, whatever alpha, beta, kappa.
+    const Ptr<ImageFormationModel> model = affineRig();
+    const Mat covP = (Mat_<double>(4, 4) << 0.5, 0.1, 0, 0, 0.1, 0.4, 0, 0, 0, 0, 1.0, -0.2, 0, 0, -0.2, 0.8);
+    const Mat covK = Mat::diag((Mat_<double>(4, 1) << 0.3, 0.2, 0.1, 0.4));
+    InputErrors errors;
+    errors.imagePointCov = covP;
+    errors.paramCov = covK;
+    errors.imagePointBias = (Mat_<double>(4, 1) << 0.1, -0.2, 0.05, 0.3);
+    errors.paramBias = (Mat_<double>(4, 1) << -0.1, 0.02, 0.0, 0.1);
+    const Ptr<Triangulator> tri = Triangulator::create(model, covP);
+    const Vec3d X(1, 2, 3);
+    const Mat p = imagePointsOf(*model, X);
+
+    Mat A(4, 3, CV_64F);
+    for (int v = 0; v < 2; ++v)
+    {
+        Vec2d q;
+        Matx23d J;
+        model->projectPoint(v, X, q, &J);
+        for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 3; ++c)
+                A.at<double>(2 * v + r, c) = J(r, c);
+    }
+    const Mat N = A.t() * covP.inv() * A;
+    const Mat G = N.inv() * A.t() * covP.inv();  // dx^/dp; dx^/db = -G
+    const Mat expectedCov = N.inv() + G * covK * G.t();
+    const Mat expectedBias = G * (Mat(errors.imagePointBias) - Mat(errors.paramBias));
+
+    // Sigma_x is ~1e-4 mm^2 here; 1e-12 relative is the rounding level of these 3x3 and 4x4 products.
+    const double tol = 1e-12 * maxAbs(expectedCov);
+    UnscentedPropagator::Params odd;
+    odd.alpha = 0.5;
+    odd.beta = 2;
+    odd.kappa = -1;
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create(odd))})
+    {
+        const PointUncertainty u = prop->propagatePoint(tri, p, errors, Vec3d(X));
+        ASSERT_EQ(STATUS_OK, u.status);
+        EXPECT_LE(maxAbs(Mat(u.covariance) - expectedCov), tol) << prop->getDefaultName();
+        EXPECT_LE(maxAbs(Mat(u.bias) - expectedBias), 1e-11) << prop->getDefaultName();
+    }
+}
+
+TEST(StereoUncertainty_UnscentedPropagator, sigmaPointsReproduceMeanAndCovariance)
+{
+    const Ptr<UnscentedPropagator> ut = UnscentedPropagator::create();
+    const Mat mean = (Mat_<double>(3, 1) << 1, -2, 3);
+    // A zero-variance component (a fixed parameter) must not make the square root fail.
+    const Mat cov = (Mat_<double>(3, 3) << 2, 0.5, 0, 0.5, 1, 0, 0, 0, 0);
+    Mat X, wm, wc;
+    ut->sigmaPoints(mean, cov, X, wm, wc);
+    ASSERT_EQ(7, X.rows);
+    // The paper's setting: m = 3, lambda = alpha^2 (m + kappa) - m = 4: w_m0 = 4/7, w_i = 1/14.
+    EXPECT_NEAR(4.0 / 7, wm.at<double>(0), 1e-15);
+    EXPECT_NEAR(1.0 / 14, wm.at<double>(1), 1e-15);
+    EXPECT_NEAR(1.0, sum(wm)[0], 1e-14);
+    Mat m = Mat::zeros(1, 3, CV_64F), C = Mat::zeros(3, 3, CV_64F);
+    for (int l = 0; l < X.rows; ++l)
+        m += wm.at<double>(l) * X.row(l);
+    for (int l = 0; l < X.rows; ++l)
+        C += wc.at<double>(l) * (X.row(l) - m).t() * (X.row(l) - m);
+    EXPECT_LE(maxAbs(m.t() - mean), 1e-14);
+    EXPECT_LE(maxAbs(C - cov), 1e-14);
+    for (int l = 0; l < X.rows; ++l)
+        EXPECT_EQ(0.0, X.at<double>(l, 2) - 3.0);
+}
+
+TEST(StereoUncertainty_UnscentedPropagator, rejectsInvalidParameters)
+{
+    UnscentedPropagator::Params p;
+    p.alpha = 0;
+    try
+    {
+        UnscentedPropagator::create(p);
+        ADD_FAILURE() << "alpha = 0 accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string::npos, e.err.find("alpha")) << e.err;
+    }
+    p.alpha = 1;
+    p.kappa = -5;  // m + lambda = m + kappa <= 0 for m <= 5
+    const Ptr<UnscentedPropagator> ut = UnscentedPropagator::create(p);
+    Mat X, wm, wc;
+    try
+    {
+        ut->sigmaPoints(Mat::zeros(4, 1, CV_64F), Mat::eye(4, 4, CV_64F), X, wm, wc);
+        ADD_FAILURE() << "m + lambda <= 0 accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string::npos, e.err.find("m + lambda")) << e.err;
+    }
+}
+
+TEST(StereoUncertainty_PointUncertainty, ellipsoidOfADiagonalCovariance)
+{
+    PointUncertainty u;
+    u.covariance = Matx33d(4, 0, 0, 0, 9, 0, 0, 0, 1);
+    const ConfidenceEllipsoid e = u.ellipsoid(0.9545);
+    const double q = chiSquaredQuantile(0.9545, 3);  // 8.0249...
+    EXPECT_NEAR(8.0249, q, 1e-4);
+    EXPECT_NEAR(3 * std::sqrt(q), e.semiAxes[0], 1e-12);
+    EXPECT_NEAR(2 * std::sqrt(q), e.semiAxes[1], 1e-12);
+    EXPECT_NEAR(1 * std::sqrt(q), e.semiAxes[2], 1e-12);
+    EXPECT_NEAR(1.0, std::abs(e.axes(1, 0)), 1e-12);  // the largest axis is along y
+    EXPECT_THROW(u.ellipsoid(1.0), cv::Exception);
+}
+
+TEST(StereoUncertainty_Propagation, distributionHelpersMatchKnownValues)
+{
+    // Reference values: the standard normal 0.97725 quantile is 2.0000 (to 4 digits); chi2(1) at P = 0.9545
+    // is z^2 with z = 2.0000 (to 1e-3); chi2(3) at 0.95 is 7.814727903 (tables).
+    EXPECT_NEAR(2.0, normalQuantile(0.5 + 0.9545 / 2), 1e-3);
+    EXPECT_NEAR(7.814727903251178, chiSquaredQuantile(0.95, 3), 1e-9);
+    EXPECT_THROW(normalQuantile(1.0), cv::Exception);
+    EXPECT_THROW(chiSquaredQuantile(0.5, 0), cv::Exception);
+}
+
+// ---- against Monte Carlo ------------------------------------------------------------------------------
+
+/** Monte Carlo tolerance for a standard deviation: the method must agree with Monte Carlo within
+`claim` (relative) plus 4 Monte Carlo standard errors of the MC sigma (the MC's own error, 4 sigma so that
+a correct method fails with probability ~1e-4 per comparison). */
+void expectSigmaAgrees(double sigmaMethod, double sigmaMc, double stderrMc, double claim, const std::string& what)
+{
+    EXPECT_LE(std::abs(sigmaMethod - sigmaMc), claim * sigmaMc + 4 * stderrMc)
+        << what << ": method " << sigmaMethod << " MC " << sigmaMc << " +- " << stderrMc;
+}
+
+struct Case
+{
+    Vec3d X;
+    double sigmaP;
+};
+
+void checkMethodsAgainstMonteCarlo(const Ptr<ImageFormationModel>& model, const std::vector<Case>& cases, int samples,
+                                   double claim)
+{
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = samples;
+    const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp), lin = LinearizationPropagator::create(),
+                               ut = UnscentedPropagator::create();
+    for (const Case& c : cases)
+    {
+        InputErrors errors;
+        errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(c.sigmaP * c.sigmaP));
+        const Ptr<Triangulator> tri = Triangulator::create(model, errors.imagePointCov);
+        const Mat p = imagePointsOf(*model, c.X);
+        const PointUncertainty um = mc->propagatePoint(tri, p, errors, Vec3d(c.X));
+        const PointUncertainty ul = lin->propagatePoint(tri, p, errors, Vec3d(c.X));
+        const PointUncertainty uu = ut->propagatePoint(tri, p, errors, Vec3d(c.X));
+        ASSERT_EQ(STATUS_OK, um.status);
+        ASSERT_EQ(STATUS_OK, ul.status);
+        ASSERT_EQ(STATUS_OK, uu.status);
+        EXPECT_EQ(0, um.monteCarlo.numFailed);
+        std::ostringstream where;
+        where << "X = " << c.X << ", sigma_p = " << c.sigmaP;
+        for (int a = 0; a < 3; ++a)
+        {
+            const double se = um.monteCarlo.stderrSigma.at<double>(a);
+            expectSigmaAgrees(ul.sigma()[a], um.sigma()[a], se, claim, "linearization " + where.str() + " axis " + std::to_string(a));
+            expectSigmaAgrees(uu.sigma()[a], um.sigma()[a], se, claim, "unscented " + where.str() + " axis " + std::to_string(a));
+        }
+        // The paper's finding: the bias is below 0.1% of z (Monte Carlo bias, within 4 of its standard errors).
+        EXPECT_LE(std::abs(um.bias[2]), 1e-3 * c.X[2] + 4 * um.monteCarlo.stderrMean.at<double>(2)) << where.str();
+        // Mahalanobis distances follow chi2(3): the KS statistic is below the 1% critical value.
+        EXPECT_LT(um.monteCarlo.ksStatistic, um.monteCarlo.ksCriticalValue) << where.str();
+    }
+}
+
+TEST(StereoUncertainty_Propagation, methodsAgreeWithMonteCarloOnPaperRig)
+{
+    // sigma_p = 1 px, centre and edge of the working volume. 2e4 samples: the MC sigma has a relative standard
+    // error of 1/sqrt(2n) = 0.5%; the paper reports the methods within 1% of MC.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    checkMethodsAgainstMonteCarlo(rig, {{Vec3d(50, 0, 1000), 1.0}, {Vec3d(150, 80, 1000), 1.0},
+                                        {Vec3d(0, 0, 2000), 1.0}, {Vec3d(-50, 0, 3000), 1.0}, {Vec3d(350, 250, 3000), 1.0}},
+                                  20000, 0.01);
+}
+
+TEST(StereoUncertainty_Propagation, methodsAgreeWithMonteCarloOnPaperEndoscope)
+{
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    checkMethodsAgainstMonteCarlo(endo, {{Vec3d(0, 0, 10), 0.3}, {Vec3d(2, 1, 10), 0.3}, {Vec3d(0, 0, 25), 0.3},
+                                         {Vec3d(0, 0, 40), 0.3}, {Vec3d(8, 4, 30), 0.3}},
+                                  20000, 0.01);
+}
+
+TEST(StereoUncertainty_Propagation, endoscopeFirstOrderSigmaZMatchesSpec)
+{
+    // prism-model.md: first-order sigma_z for sigma_p = 0.3 px at z = 10, 20, 25, 30, 40 mm (to +-2%).
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const double z[5] = {10, 20, 25, 30, 40}, expected[5] = {0.0370, 0.1539, 0.2420, 0.3499, 0.6250};
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.09));
+    const Ptr<Triangulator> tri = Triangulator::create(endo, errors.imagePointCov);
+    for (int i = 0; i < 5; ++i)
+    {
+        const PointUncertainty u =
+            LinearizationPropagator::create()->propagatePoint(tri, imagePointsOf(*endo, Vec3d(0, 0, z[i])), errors);
+        ASSERT_EQ(STATUS_OK, u.status);
+        EXPECT_NEAR(expected[i], u.sigma()[2], 0.02 * expected[i]) << "z = " << z[i];
+    }
+}
+
+//! A realistic calibration covariance of the paper rig: 0.1% on focal lengths, 0.5 px on principal points,
+//! 1e-3 on k1, 0.1 mrad on the rotation and 0.1 mm on the translation of camera 2.
+Mat rigCalibrationCov(const ImageFormationModel& rig)
+{
+    const std::vector<String> names = rig.paramNames();
+    Mat k;
+    rig.getParams(k);
+    Mat cov = Mat::zeros((int)names.size(), (int)names.size(), CV_64F);
+    for (int i = 0; i < (int)names.size(); ++i)
+    {
+        const std::string n = names[i];
+        const std::string field = n.substr(n.find('.') + 1);
+        const bool second = n.compare(0, 6, "view1.") == 0;
+        double sd = 0;
+        if (field == "fx" || field == "fy") sd = 1e-3 * k.at<double>(i);
+        else if (field == "cx" || field == "cy") sd = 0.5;
+        else if (field == "k1") sd = 1e-3;
+        else if (second && (field == "rx" || field == "ry" || field == "rz")) sd = 1e-4;
+        else if (second && (field == "tx" || field == "ty" || field == "tz")) sd = 0.1;
+        cov.at<double>(i, i) = sd * sd;
+    }
+    return cov;
+}
+
+TEST(StereoUncertainty_Propagation, calibrationErrorAgreesWithMonteCarloAndCorrelatesPoints)
+{
+    // Two points measured with the same (uncertain) calibration: all methods within 2% of MC on every sigma,
+    // and the cross-covariance block is not zero (eq. (11): Sigma_xr is not block-diagonal) and agrees with MC.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(1.0));
+    errors.paramCov = rigCalibrationCov(*rig);
+    const Ptr<Triangulator> tri = Triangulator::create(rig, errors.imagePointCov);
+    const Vec3d X1(0, 0, 2000), X2(300, 100, 2500);
+    Mat P;
+    vconcat(imagePointsOf(*rig, X1), imagePointsOf(*rig, X2), P);
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 20000;
+    const PointSetUncertainty um = MonteCarloPropagator::create(mp)->propagatePoints(tri, P, errors);
+    ASSERT_EQ(STATUS_OK, um.status);
+    EXPECT_EQ(0, um.monteCarlo.numFailed);
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+    {
+        const PointSetUncertainty u = prop->propagatePoints(tri, P, errors);
+        ASSERT_EQ(STATUS_OK, u.status);
+        for (int a = 0; a < 6; ++a)
+            expectSigmaAgrees(std::sqrt(u.covariance.at<double>(a, a)), std::sqrt(um.covariance.at<double>(a, a)),
+                              um.monteCarlo.stderrSigma.at<double>(a), 0.02, prop->getDefaultName() + " component " + std::to_string(a));
+        // z1-z2 correlation: with the calibration error it is clearly positive (both depths scale together).
+        const double rho = u.covariance.at<double>(2, 5) / std::sqrt(u.covariance.at<double>(2, 2) * u.covariance.at<double>(5, 5));
+        const double rhoMc = um.covariance.at<double>(2, 5) / std::sqrt(um.covariance.at<double>(2, 2) * um.covariance.at<double>(5, 5));
+        // The standard error of a sample correlation is (1 - rho^2)/sqrt(n).
+        EXPECT_NEAR(rhoMc, rho, 4 * (1 - rhoMc * rhoMc) / std::sqrt(20000.0) + 0.02) << prop->getDefaultName();
+        EXPECT_GT(rho, 0.1) << prop->getDefaultName();
+    }
+    // Without calibration error the two points are independent.
+    InputErrors noCalib;
+    noCalib.imagePointCov = errors.imagePointCov;
+    const PointSetUncertainty u0 = LinearizationPropagator::create()->propagatePoints(tri, P, noCalib);
+    EXPECT_EQ(0.0, maxAbs(u0.covariance(Rect(3, 0, 3, 3))));
+}
+
+TEST(StereoUncertainty_MonteCarloPropagator, independentOfThreadCountAndReproducible)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    InputErrors errors;
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 5000;
+    const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp);
+    const int threads = getNumThreads();
+    setNumThreads(1);
+    const PointUncertainty a = mc->propagatePoint(tri, p, errors);
+    setNumThreads(std::max(2, threads));
+    const PointUncertainty b = mc->propagatePoint(tri, p, errors);
+    setNumThreads(threads);
+    EXPECT_EQ(0.0, norm(a.mean - b.mean));
+    EXPECT_EQ(0.0, norm(Mat(a.covariance), Mat(b.covariance), NORM_INF));
+    mp.seed = 99;
+    const PointUncertainty c = MonteCarloPropagator::create(mp)->propagatePoint(tri, p, errors);
+    EXPECT_NE(0.0, norm(a.mean - c.mean));
+    // Another seed: the two runs agree within 4 of their combined standard errors.
+    for (int ax = 0; ax < 3; ++ax)
+    {
+        const double se = std::hypot(a.monteCarlo.stderrMean.at<double>(ax), c.monteCarlo.stderrMean.at<double>(ax));
+        EXPECT_LE(std::abs(a.mean[ax] - c.mean[ax]), 4 * se);
+    }
+}
+
+TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeReachesTheTolerance)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 1000));
+    MonteCarloPropagator::Params mp;
+    mp.tolerance = 0.05;   // mm; sigma_z ~ 1.7 mm, so the percentile bounds need a few 10^4 samples
+    mp.batchSize = 2000;
+    mp.maxSamples = 400000;
+    const PointUncertainty u = MonteCarloPropagator::create(mp)->propagatePoint(tri, p, InputErrors());
+    ASSERT_EQ(STATUS_OK, u.status);
+    EXPECT_LT(u.monteCarlo.numSamples, mp.maxSamples);
+    EXPECT_EQ(0, u.monteCarlo.numSamples % mp.batchSize);
+    // At the stop, the standard errors of what it reports are at most about delta / 2 (2 s.e. <= delta).
+    for (int a = 0; a < 3; ++a)
+    {
+        EXPECT_LE(2 * u.monteCarlo.stderrMean.at<double>(a), mp.tolerance * 1.5);
+        EXPECT_LE(2 * u.monteCarlo.stderrSigma.at<double>(a), mp.tolerance * 1.5);
+    }
+}
+
+TEST(StereoUncertainty_Propagation, badInputNamesTheArgument)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
+    const Ptr<ErrorPropagator> lin = LinearizationPropagator::create();
+    auto expectThrowMentioning = [&](const InputErrors& e, const std::string& what) {
+        try
+        {
+            lin->propagatePoint(tri, p, e);
+            ADD_FAILURE() << "no exception; expected one mentioning " << what;
+        }
+        catch (const cv::Exception& ex)
+        {
+            EXPECT_NE(std::string::npos, ex.err.find(what)) << ex.err;
+        }
+    };
+    InputErrors e;
+    e.imagePointCov = Mat::eye(3, 3, CV_64F);
+    expectThrowMentioning(e, "errors.imagePointCov");
+    e.imagePointCov = -Mat::eye(4, 4, CV_64F);
+    expectThrowMentioning(e, "errors.imagePointCov");
+    e.imagePointCov = Mat();
+    e.paramCov = Mat::eye(5, 5, CV_64F);
+    expectThrowMentioning(e, "errors.paramCov");
+    e.paramCov = Mat::eye(rig->numParams(), rig->numParams(), CV_64F);
+    e.paramCov.at<double>(0, 0) = std::numeric_limits<double>::quiet_NaN();
+    expectThrowMentioning(e, "finite");
+    e.paramCov = -Mat::eye(rig->numParams(), rig->numParams(), CV_64F);
+    expectThrowMentioning(e, "semi-definite");
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 0;
+    EXPECT_THROW(MonteCarloPropagator::create(mp), cv::Exception);
+    mp.numSamples = 10;
+    mp.probability = 1.5;
+    EXPECT_THROW(MonteCarloPropagator::create(mp), cv::Exception);
+    // A point behind the cameras: a status, not an exception.
+    Mat behind = (Mat_<double>(1, 4) << 220, 240, 420, 240);
+    const Mat K = (Mat_<double>(3, 3) << 1000, 0, 320, 0, 1000, 240, 0, 0, 1);
+    const Ptr<PinholeRigModel> par = PinholeRigModel::create(K, noArray(), K, noArray(), Size(640, 480),
+                                                             Mat::eye(3, 3, CV_64F), Mat((Mat_<double>(3, 1) << -200, 0, 0)));
+    EXPECT_EQ(STATUS_BEHIND_VIEW, lin->propagatePoint(Triangulator::create(par), behind, InputErrors()).status);
+}
+
+TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
+{
+    const Ptr<PinholeRigModel> rig = builtinModel("paper-rig").dynamicCast<PinholeRigModel>();
+    Mat R, t;
+    rig->getPose(1, R, t);
+    const Mat p = imagePointsOf(*rig, Vec3d(20, 30, 1500));
+    std::vector<Point2d> p1 = {Point2d(p.at<double>(0), p.at<double>(1))}, p2 = {Point2d(p.at<double>(2), p.at<double>(3))};
+    Mat X, C, S;
+    const Mat covK = rigCalibrationCov(*rig);
+    estimateStereoPointUncertainty(rig->cameraMatrix(0), rig->distCoeffs(0), rig->cameraMatrix(1), rig->distCoeffs(1), R, t,
+                                   p1, p2, Mat(1, 1, CV_64F, Scalar(0.25)), covK, X, C, S);
+    ASSERT_EQ(STATUS_OK, S.at<int>(0));
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.25));
+    errors.paramCov = covK;
+    const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(Triangulator::create(rig, errors.imagePointCov), p, errors);
+    EXPECT_LE(maxAbs(C.reshape(1, 3) - Mat(u.covariance)), 1e-9 * maxAbs(Mat(u.covariance)));
+    EXPECT_LE(norm(Vec3d(X.at<double>(0), X.at<double>(1), X.at<double>(2)) - Vec3d(20, 30, 1500)), 1e-6);
+}
+
+// ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----
+
+TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    checkMethodsAgainstMonteCarlo(rig, {{Vec3d(50, 0, 1000), 1.0}, {Vec3d(-50, 0, 3000), 1.0}, {Vec3d(350, 250, 3000), 1.0}},
+                                  1000000, 0.01);
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    checkMethodsAgainstMonteCarlo(endo, {{Vec3d(0, 0, 10), 0.3}, {Vec3d(0, 0, 40), 0.3}, {Vec3d(8, 4, 30), 0.3}}, 1000000, 0.01);
+}
+
+}  // namespace
+}  // namespace opencv_test

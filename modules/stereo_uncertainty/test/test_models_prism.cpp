@@ -65,13 +65,13 @@ PrismModel::Geometry perturbedGeometry()
 
 double angleDeg(const Vec3d& a, const Vec3d& b)
 {
-    return std::acos(std::max(-1.0, std::min(1.0, a.dot(b) / (norm(a) * norm(b))))) / kDeg;
+    return std::acos(std::max(-1.0, std::min(1.0, a.dot(b) / (cv::norm(a) * cv::norm(b))))) / kDeg;
 }
 
 double distanceToRay(const Vec3d& x, const Ray& r)
 {
     const Vec3d d = x - r.c;
-    return norm(d - r.v * r.v.dot(d));
+    return cv::norm(d - r.v * r.v.dot(d));
 }
 
 // The error message of f() (or "(no exception)") contains `what`.
@@ -168,8 +168,8 @@ TEST(StereoUncertainty_PrismModel, horizontalRayFollowsScalarSnellLaw)
             const Vec3d v(std::sin(th2), 0, std::cos(th2));
             Ray ray;
             ASSERT_EQ(STATUS_OK, m->backprojectPoint(view, Vec2d(u, 540), ray)) << "u " << u;
-            EXPECT_LE(norm(ray.c - c), kClosedFormTol) << "view " << view << " u " << u;
-            EXPECT_LE(norm(ray.v - v), kClosedFormTol) << "view " << view << " u " << u;
+            EXPECT_LE(cv::norm(ray.c - c), kClosedFormTol) << "view " << view << " u " << u;
+            EXPECT_LE(cv::norm(ray.v - v), kClosedFormTol) << "view " << view << " u " << u;
         }
 }
 
@@ -187,8 +187,8 @@ TEST(StereoUncertainty_PrismModel, canonicalModelIsMirrorSymmetric)
         ASSERT_EQ(sa, sb);
         if (sa != STATUS_OK)
             continue;
-        EXPECT_LE(norm(a.c - Vec3d(-b.c[0], b.c[1], b.c[2])), kClosedFormTol);
-        EXPECT_LE(norm(a.v - Vec3d(-b.v[0], b.v[1], b.v[2])), kClosedFormTol);
+        EXPECT_LE(cv::norm(a.c - Vec3d(-b.c[0], b.c[1], b.c[2])), kClosedFormTol);
+        EXPECT_LE(cv::norm(a.v - Vec3d(-b.v[0], b.v[1], b.v[2])), kClosedFormTol);
     }
 }
 
@@ -260,7 +260,7 @@ TEST(StereoUncertainty_PrismModel, virtualCentresMatchSpec)
         EXPECT_NEAR(0.51, centre[view][2], kCentreZTol) << "view " << view;
         EXPECT_NEAR(0.16, rms, kMissTol) << "view " << view;
     }
-    EXPECT_NEAR(1.424, norm(centre[0] - centre[1]), kBaselineRelTol * 1.424);
+    EXPECT_NEAR(1.424, cv::norm(centre[0] - centre[1]), kBaselineRelTol * 1.424);
 
     // Bisector of channel 1's horizontal field, from its virtual centre, crosses x = 0 at:
     Ray l, r;
@@ -371,7 +371,7 @@ TEST(StereoUncertainty_PrismModel, backprojectThenProjectIsIdentity)
             const Vec3d X = r.c + r.v * ((z - r.c[2]) / r.v[2]);
             Vec2d p;
             ASSERT_EQ(STATUS_OK, m->projectPoint(view, X, p)) << "pixel " << u << ", " << v;
-            EXPECT_LE(norm(p - Vec2d(u, v)), kRoundTripPx) << "pixel " << u << ", " << v << " depth " << z;
+            EXPECT_LE(cv::norm(p - Vec2d(u, v)), kRoundTripPx) << "pixel " << u << ", " << v << " depth " << z;
             ++valid;
         }
     EXPECT_GT(tir, 0);
@@ -395,12 +395,12 @@ TEST(StereoUncertainty_PrismModel, lensFromWorldMapsWorldToLens)
         Vec2d pe, p;
         ASSERT_EQ(STATUS_OK, me->projectPoint(view, X, pe));
         ASSERT_EQ(STATUS_OK, m->projectPoint(view, R * X + t, p));
-        EXPECT_LE(norm(pe - p), kRoundTripPx);
+        EXPECT_LE(cv::norm(pe - p), kRoundTripPx);
         Ray re, r;
         ASSERT_EQ(STATUS_OK, me->backprojectPoint(view, p, re));
         ASSERT_EQ(STATUS_OK, m->backprojectPoint(view, p, r));
-        EXPECT_LE(norm(re.c - R.t() * (r.c - t)), kClosedFormTol * 10);
-        EXPECT_LE(norm(re.v - R.t() * r.v), kClosedFormTol);
+        EXPECT_LE(cv::norm(re.c - R.t() * (r.c - t)), kClosedFormTol * 10);
+        EXPECT_LE(cv::norm(re.v - R.t() * r.v), kClosedFormTol);
     }
 }
 
@@ -533,8 +533,8 @@ TEST(StereoUncertainty_PrismModel, batchCallsMatchThePointCalls)
         }
         EXPECT_EQ(q[0], p.at<double>(i, 0));
         EXPECT_EQ(q[1], p.at<double>(i, 1));
-        EXPECT_EQ(0, norm(Mat(jx), dX.rowRange(2 * i, 2 * i + 2), NORM_INF));
-        EXPECT_EQ(0, norm(Mat(2, 26, CV_64F, jk.data()), dK.rowRange(2 * i, 2 * i + 2), NORM_INF));
+        EXPECT_EQ(0, cv::norm(Mat(jx), dX.rowRange(2 * i, 2 * i + 2), NORM_INF));
+        EXPECT_EQ(0, cv::norm(Mat(2, 26, CV_64F, jk.data()), dK.rowRange(2 * i, 2 * i + 2), NORM_INF));
     }
     EXPECT_EQ(STATUS_BEHIND_VIEW, st.at<int>(2));
 }
@@ -696,11 +696,11 @@ TEST(StereoUncertainty_PrismModel, withParams)
     Mat k2;
     same->getParams(k2);
     // The normals go through atan/tan: equal to rounding.
-    EXPECT_LE(norm(k, k2, NORM_INF), 1e-15);
+    EXPECT_LE(cv::norm(k, k2, NORM_INF), 1e-15);
     Ray a, b;
     ASSERT_EQ(STATUS_OK, m->backprojectPoint(0, Vec2d(300, 400), a));
     ASSERT_EQ(STATUS_OK, same->backprojectPoint(0, Vec2d(300, 400), b));
-    EXPECT_LE(norm(a.c - b.c) + norm(a.v - b.v), kClosedFormTol);
+    EXPECT_LE(cv::norm(a.c - b.c) + cv::norm(a.v - b.v), kClosedFormTol);
     // Each entry does what its name says.
     Mat kg = k.clone();
     kg.at<double>(7) = 1.7;
@@ -710,7 +710,7 @@ TEST(StereoUncertainty_PrismModel, withParams)
     PrismModel::create()->getParams(ka);
     ka.at<double>(17) = 40 * kDeg;  // plane2.view1.angle_x
     const Vec3d n = PrismModel::create()->withParams(ka).dynamicCast<PrismModel>()->getGeometry().view1Plane2Normal;
-    EXPECT_LE(norm(n - Vec3d(std::sin(40 * kDeg), 0, std::cos(40 * kDeg))), 1e-15);
+    EXPECT_LE(cv::norm(n - Vec3d(std::sin(40 * kDeg), 0, std::cos(40 * kDeg))), 1e-15);
 
     EXPECT_TRUE(throwsNaming([&] { m->withParams(Mat::zeros(25, 1, CV_64F)); }, "26"));
     Mat bad = k.clone();
@@ -856,14 +856,14 @@ TEST(StereoUncertainty_PrismModel, calibrationFiles)
     for (int i = 0; i < 26; ++i)
         cov.at<double>(i, i) = 1e-6 * (i + 1);
     c.paramCovariance = cov;
-    const std::string file = tempfile(".json");
+    const std::string file = cv::tempfile(".json");
     writeCalibration(file, c);
     const Calibration r = readCalibration(file);
     std::remove(file.c_str());
     Ptr<PrismModel> rm = r.model.dynamicCast<PrismModel>();
     ASSERT_FALSE(rm.empty());
     expectSameGeometry(perturbedGeometry(), rm->getGeometry());
-    EXPECT_EQ(0, norm(cov, r.paramCovariance, NORM_INF));
+    EXPECT_EQ(0, cv::norm(cov, r.paramCovariance, NORM_INF));
 }
 
 }  // namespace

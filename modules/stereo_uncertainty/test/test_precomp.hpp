@@ -12,6 +12,23 @@
 #include "opencv2/core.hpp"
 namespace opencv_test {
 using namespace cv;
+// opencv_ts (ts.hpp) hides these names inside opencv_test, so that tests say which one they mean (cv::norm or
+// cvtest::norm): an unqualified call does not compile in the contrib build. The same guard here makes the
+// standalone build fail the same way. Write cv::norm(...), cv::compare(...), etc.
+#define SU_TEST_GUARD_SYMBOL(name) \
+    class required_namespace_specificatin_here_for_symbol_##name {}; \
+    using name = required_namespace_specificatin_here_for_symbol_##name;
+SU_TEST_GUARD_SYMBOL(norm)
+SU_TEST_GUARD_SYMBOL(add)
+SU_TEST_GUARD_SYMBOL(multiply)
+SU_TEST_GUARD_SYMBOL(divide)
+SU_TEST_GUARD_SYMBOL(transpose)
+SU_TEST_GUARD_SYMBOL(copyMakeBorder)
+SU_TEST_GUARD_SYMBOL(filter2D)
+SU_TEST_GUARD_SYMBOL(compare)
+SU_TEST_GUARD_SYMBOL(minMaxIdx)
+SU_TEST_GUARD_SYMBOL(threshold)
+#undef SU_TEST_GUARD_SYMBOL
 }
 #else
 #include "opencv2/ts.hpp"

@@ -136,6 +136,18 @@ CV_EXPORTS_W Ptr<ImageFormationModel> builtinModel(const String& name);
 //! Names accepted by builtinModel() (and by readCalibration() as a source).
 CV_EXPORTS_W std::vector<String> builtinModelNames();
 
+/** @brief Reads a calibration covariance Sigma_k for a model from a file (XML, YAML or JSON): the nodes of the
+module's format, `calibration_covariance` (numParams x numParams), `calibration_std_deviations` (numParams
+values) or `intrinsics_std_deviations`/`extrinsics_std_deviations` (per view), as readCalibration() does. A
+calibration file of the module's format itself works.
+@throws cv::Exception naming the file and node when none of them is present or one is malformed. */
+CV_EXPORTS_W Mat readParamCovariance(const String& filename, const Ptr<ImageFormationModel>& model);
+
+/** @brief Reads the image-point error of a model with numViews views from a file: `image_point_sigma`
+(px, giving sigma^2 I) or `image_point_covariance` (2N x 2N, px^2), as readCalibration() does.
+@throws cv::Exception naming the file and node when neither is present or one is malformed. */
+CV_EXPORTS_W Mat readImagePointCovariance(const String& filename, int numViews);
+
 //! @}
 
 }  // namespace stereo_uncertainty

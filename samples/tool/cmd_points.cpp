@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "commands.hpp"
+#include "errors_options.hpp"
 #include "options.hpp"
 #include "table_io.hpp"
 
@@ -80,16 +81,20 @@ int cmdProject(int argc, char** argv)
 
 int cmdTriangulate(int argc, char** argv)
 {
+    std::vector<OptionSpec> specs = {
+        {"calib", "C", "paper-rig", false, kCalibHelp},
+        {"points", "IN.csv", "", true, "input image points, CSV with header u1,v1,...,uN,vN (px)"},
+        {"output", "OUT", "", true, "output table: .csv, .yml, .json or .xml"},
+        {"cost", "NAME", "default", false, "default (the model's), reprojection (eq. 4) or ray-distance (eq. 6)"},
+        {"method", "M", "linear", false, "method of the covariance columns: linear, unscented or montecarlo"}};
+    for (const OptionSpec& s : errorOptionSpecs())
+        specs.push_back(s);
     Options opts("triangulate",
                  "Triangulates image points (CSV columns u1,v1,...,uN,vN in px) by minimizing the chosen cost; "
-                 "writes x,y,z (mm, world frame) and a status per point.",
-                 {{"calib", "C", "paper-rig", false, kCalibHelp},
-                  {"points", "IN.csv", "", true, "input image points, CSV with header u1,v1,...,uN,vN (px)"},
-                  {"output", "OUT", "", true, "output table: .csv, .yml, .json or .xml"},
-                  {"sigma-p", "S", "", false,
-                   "image point error sigma_p (px) for the cost's weights; default: the calibration file's, else 1"},
-                  {"cost", "NAME", "default", false,
-                   "default (the model's), reprojection (eq. 4) or ray-distance (eq. 6)"}});
+                 "writes x,y,z (mm, world frame), the covariance of each point (cxx,cxy,cxz,cyy,cyz,czz in mm^2, by "
+                 "--method, for the image error --sigma-p and optionally the calibration error --calib-cov) and a "
+                 "status per point.",
+                 specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
     const std::string out = opts.str("output");
@@ -100,33 +105,34 @@ int cmdTriangulate(int argc, char** argv)
     else if (costName == "reprojection") params.cost = COST_REPROJECTION;
     else if (costName == "ray-distance") params.cost = COST_RAY_DISTANCE;
     else throw UsageError("--cost: '" + costName + "' is not one of default, reprojection, ray-distance");
-    cv::Mat cov;
-    if (opts.has("sigma-p"))
-    {
-        const double s = opts.number("sigma-p");
-        if (!(s > 0))
-            throw UsageError("--sigma-p: must be positive, got " + opts.str("sigma-p"));
-        cov = cv::Mat(1, 1, CV_64F, cv::Scalar(s * s));
-    }
+    const std::vector<std::string> methods = methodList(opts, {"linear", "unscented", "montecarlo"});
+    if (methods.size() != 1)
+        throw UsageError("--method: triangulate writes one covariance per point: give one method");
     const Calibration calib = loadCalibration(opts.str("calib"));
-    if (cov.empty())
-        cov = calib.imagePointCovariance;
+    const InputErrors errors = inputErrors(opts, calib);
+    const cv::Ptr<ErrorPropagator> prop = makePropagator(methods[0], opts);
     const int n = calib.model->numViews();
     const Table in = readCsvTable(opts.str("points"), imageColumns(n));
     cv::Mat P((int)in.rows.size(), 2 * n, CV_64F);
     for (int r = 0; r < P.rows; ++r)
         std::copy(in.rows[r].begin(), in.rows[r].end(), P.ptr<double>(r));
-    cv::Mat X, S;
-    Triangulator::create(calib.model, cov, params)->triangulate(P, X, S);
-    std::vector<std::vector<double>> rows(P.rows, std::vector<double>(3));
+    const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, errors.imagePointCov, params);
+    cv::Mat X, S, means, covs, covStatus;
+    tri->triangulate(P, X, S);
+    withProgress(methods[0], [&] { prop->propagateBatch(tri, P, errors, means, covs, cv::noArray(), covStatus); });
+    std::vector<std::vector<double>> rows(P.rows, std::vector<double>(9));
     std::vector<std::string> status(P.rows);
+    const int upper[6] = {0, 1, 2, 4, 5, 8};  // xx, xy, xz, yy, yz, zz of the row-major 3x3
     for (int r = 0; r < P.rows; ++r)
     {
         for (int a = 0; a < 3; ++a)
             rows[r][a] = X.at<double>(r, a);
-        status[r] = statusName(S.at<int>(r));
+        for (int c = 0; c < 6; ++c)
+            rows[r][3 + c] = covs.at<double>(r, upper[c]);
+        const int st = S.at<int>(r) != STATUS_OK ? S.at<int>(r) : covStatus.at<int>(r);
+        status[r] = statusName(st);
     }
-    writeTable(out, "points", {"x", "y", "z"}, rows, status);
+    writeTable(out, "points", {"x", "y", "z", "cxx", "cxy", "cxz", "cyy", "cyz", "czz"}, rows, status);
     return 0;
 }
 

@@ -16,6 +16,11 @@ namespace su_tool {
 int cmdProject(int argc, char** argv);
 int cmdTriangulate(int argc, char** argv);
 int cmdDemo(int argc, char** argv);
+int cmdPoint(int argc, char** argv);
+
+//! The stacked image points (1 x 2N) of a world point; throws UsageError naming `what` when a view does not see it.
+cv::Mat imagePointsOrFail(const cv::stereo_uncertainty::ImageFormationModel& model, const cv::Vec3d& X,
+                          const std::string& what);
 
 //! The calibration named by --calib (a built-in name, a file, or "intrinsics.yml,extrinsics.yml").
 cv::stereo_uncertainty::Calibration loadCalibration(const std::string& source);

@@ -23,6 +23,7 @@ struct Subcommand
 const Subcommand kSubcommands[] = {
     {"project", su_tool::cmdProject, "project world points (x,y,z) into every view"},
     {"triangulate", su_tool::cmdTriangulate, "triangulate image points (u1,v1,...,uN,vN) optimally"},
+    {"point", su_tool::cmdPoint, "predict the bias and covariance of a triangulated point, by every method"},
     {"demo", su_tool::cmdDemo, "the main job: project, add noise, triangulate on a built-in system, print errors"},
 };
 

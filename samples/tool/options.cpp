@@ -59,9 +59,14 @@ bool Options::parse(int argc, char** argv, int first)
         else
         {
             // "--key value": the value is the next argument unless that is another option ("--...").
-            if (i + 1 >= argc || std::string(argv[i + 1]).compare(0, 2, "--") == 0)
+            // An optional value ("[FILE]") may be absent: the option is then given with an empty value.
+            const bool next = i + 1 < argc && std::string(argv[i + 1]).compare(0, 2, "--") != 0;
+            if (next)
+                values_[key] = argv[++i];
+            else if (spec->value[0] == '[')
+                values_[key] = "";
+            else
                 throw UsageError("option '--" + key + "' needs a value (" + spec->value + ")");
-            values_[key] = argv[++i];
         }
     }
     if (values_.count("help"))

@@ -23,7 +23,7 @@ struct UsageError : std::runtime_error
 struct OptionSpec
 {
     std::string key;       //!< without the leading "--"
-    std::string value;     //!< value placeholder for the help ("FILE", "S"); empty for a flag
+    std::string value;     //!< value placeholder for the help ("FILE", "S"; "[FILE]" = optional); empty for a flag
     std::string defaultValue;  //!< used when absent; "" with required = false means "not given"
     bool required;
     std::string help;

@@ -1,0 +1,132 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// `point`: the predicted error of one triangulated point (section 2 of the paper, for points). The true
+// point is projected into every view; each method then estimates the bias and covariance of x^.
+#include <iostream>
+
+#include "commands.hpp"
+#include "errors_options.hpp"
+#include "table_io.hpp"
+
+namespace su_tool {
+
+using namespace cv::stereo_uncertainty;
+
+//! The stacked image points of a world point; throws UsageError when a view does not see it.
+cv::Mat imagePointsOrFail(const ImageFormationModel& model, const cv::Vec3d& X, const std::string& what)
+{
+    cv::Mat p(1, 2 * model.numViews(), CV_64F);
+    for (int i = 0; i < model.numViews(); ++i)
+    {
+        cv::Vec2d q;
+        int st = model.projectPoint(i, X, q);
+        if (st == STATUS_OK && !model.isInImage(i, cv::Point2d(q[0], q[1])))
+            st = STATUS_OUTSIDE_IMAGE;
+        if (st != STATUS_OK)
+            throw UsageError(what + ": " + cv::format("(%g, %g, %g)", X[0], X[1], X[2]) + " is not seen by view " +
+                             std::to_string(i + 1) + " (" + statusName(st) + ")");
+        p.at<double>(2 * i) = q[0];
+        p.at<double>(2 * i + 1) = q[1];
+    }
+    return p;
+}
+
+static std::vector<double> vec(const cv::Vec3d& v) { return {v[0], v[1], v[2]}; }
+
+int cmdPoint(int argc, char** argv)
+{
+    std::vector<OptionSpec> specs = {
+        {"calib", "C", "paper-rig", false, kCalibHelp},
+        {"point", "X,Y,Z", "", true, "the true world point, mm (world frame)"},
+        {"method", "M", "all", false, "linear, unscented, montecarlo, a comma-separated list, or all"},
+        {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"}};
+    for (const OptionSpec& s : errorOptionSpecs())
+        specs.push_back(s);
+    Options opts("point",
+                 "Predicts the bias and covariance of a triangulated point: the true point is projected into every "
+                 "view, then each method (linearization, unscented transform, Monte Carlo) estimates.",
+                 specs);
+    if (!opts.parse(argc, argv, 2))
+        return 0;
+    const std::string out = opts.str("output"), fmt = outputFormat(out);
+    if (fmt == "csv")
+        throw UsageError(out + ": point writes a structured file: use .json, .yml or .xml");
+    const std::vector<std::string> methods = methodList(opts, {"linear", "unscented", "montecarlo", "all"});
+    const double probability = probabilityOption(opts);
+    const cv::Vec3d X = parsePoint(opts.str("point"), "--point");
+    const Calibration calib = loadCalibration(opts.str("calib"));
+    const cv::Mat p = imagePointsOrFail(*calib.model, X, "--point");
+    const InputErrors errors = inputErrors(opts, calib);
+    const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, errors.imagePointCov);
+
+    std::vector<std::pair<std::string, PointUncertainty>> results;
+    for (const std::string& m : methods)
+    {
+        const cv::Ptr<ErrorPropagator> prop = makePropagator(m, opts);
+        PointUncertainty u;
+        withProgress(m, [&] { u = prop->propagatePoint(tri, p, errors, X); });
+        if (u.status != STATUS_OK)
+            throw UsageError(m + ": the estimate failed (" + statusName(u.status) + ")");
+        results.emplace_back(m, u);
+    }
+
+    AtomicOutput file(out);
+    {
+        cv::FileStorage fs(file.tempPath(), fileStorageFlags(fmt));
+        if (!fs.isOpened())
+            throw UsageError(out + ": cannot open the file for writing");
+        fs << "point" << vec(X);
+        const cv::Mat covP = errors.imagePointCov;
+        if (covP.total() == 1)
+            fs << "sigma_p" << std::sqrt(covP.at<double>(0));
+        else
+        {
+            std::vector<double> sd;
+            const cv::Mat full = covP.rows == covP.cols ? covP : cv::Mat();
+            for (int i = 0; i < full.rows; ++i)
+                sd.push_back(std::sqrt(full.at<double>(i, i)));
+            for (int i = 0; full.empty() && i < covP.rows; ++i)
+                sd.push_back(std::sqrt(covP.at<double>(i, i % 2)));
+            fs << "sigma_p" << sd;
+        }
+        fs << "calibration_error" << (int)!errors.paramCov.empty();
+        fs << "probability" << probability;
+        fs << "methods" << "{";
+        for (const auto& r : results)
+        {
+            const PointUncertainty& u = r.second;
+            fs << r.first << "{";
+            fs << "mean" << vec(u.mean) << "bias" << vec(u.bias);
+            std::vector<double> cov(9);
+            for (int a = 0; a < 9; ++a)
+                cov[a] = u.covariance(a / 3, a % 3);
+            fs << "cov" << cov << "sigma" << vec(u.sigma());
+            if (u.method == METHOD_MONTE_CARLO)
+            {
+                const MonteCarloStatistics& mc = u.monteCarlo;
+                fs << "samples" << mc.numSamples << "failed" << mc.numFailed;
+                fs << "stderr_sigma" << std::vector<double>(mc.stderrSigma.begin<double>(), mc.stderrSigma.end<double>());
+                fs << "z_interval" << std::vector<double>{mc.lower.at<double>(2), mc.upper.at<double>(2)};
+                fs << "ks_statistic" << mc.ksStatistic << "ks_critical_1pct" << mc.ksCriticalValue;
+            }
+            fs << "}";
+        }
+        fs << "}";
+        fs.release();
+    }
+    file.commit();
+
+    std::cout << cv::format("point (%g, %g, %g) mm on %s\n", X[0], X[1], X[2], opts.str("calib").c_str());
+    std::cout << cv::format("%-11s %10s %10s %10s   %9s %9s %9s\n", "method", "bias x", "bias y", "bias z", "sigma x",
+                            "sigma y", "sigma z");
+    for (const auto& r : results)
+    {
+        const cv::Vec3d b = r.second.bias, s = r.second.sigma();
+        std::cout << cv::format("%-11s %10.5f %10.5f %10.5f   %9.5f %9.5f %9.5f\n", r.first.c_str(), b[0], b[1], b[2], s[0],
+                                s[1], s[2]);
+    }
+    return 0;
+}
+
+}  // namespace su_tool

@@ -1,0 +1,178 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "errors_options.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <iostream>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+namespace su_tool {
+
+using namespace cv::stereo_uncertainty;
+
+std::vector<OptionSpec> errorOptionSpecs()
+{
+    return {
+        {"sigma-p", "S", "", false, "image point error sigma_p, px (default: the calibration file's, else 1)"},
+        {"image-cov", "FILE", "", false,
+         "image point covariance from a file (node image_point_covariance or image_point_sigma)"},
+        {"calib-cov", "[FILE]", "", false,
+         "include calibration error: Sigma_k from FILE (nodes calibration_covariance or calibration_std_deviations), "
+         "or, with no value, the calibration file's own"},
+        {"samples", "N", "100000", false, "Monte Carlo samples"},
+        {"seed", "K", "20181206", false, "Monte Carlo random seed"},
+        {"alpha", "A", "1", false, "unscented transform alpha"},
+        {"beta", "B", "0", false, "unscented transform beta"},
+        {"kappa", "K", "4", false, "unscented transform kappa"},
+        {"probability", "P", "0.9545", false, "probability of the intervals"},
+    };
+}
+
+double probabilityOption(const Options& opts)
+{
+    const double p = opts.number("probability");
+    if (!(p > 0 && p < 1))
+        throw UsageError("--probability: must be in (0, 1), got " + opts.str("probability"));
+    return p;
+}
+
+InputErrors inputErrors(const Options& opts, const Calibration& calib)
+{
+    const int n = calib.model->numViews();
+    InputErrors e;
+    if (opts.has("sigma-p") && opts.has("image-cov"))
+        throw UsageError("--sigma-p and --image-cov: give one of them");
+    if (opts.has("sigma-p"))
+    {
+        const double s = opts.number("sigma-p");
+        if (!(s > 0))
+            throw UsageError("--sigma-p: must be positive, got " + opts.str("sigma-p"));
+        e.imagePointCov = cv::Mat(1, 1, CV_64F, cv::Scalar(s * s));
+    }
+    else if (opts.has("image-cov"))
+        e.imagePointCov = readImagePointCovariance(opts.str("image-cov"), n);
+    else if (!calib.imagePointCovariance.empty())
+        e.imagePointCov = calib.imagePointCovariance;
+    else
+        e.imagePointCov = cv::Mat(1, 1, CV_64F, cv::Scalar(1.0));
+    if (opts.has("calib-cov"))
+    {
+        if (opts.str("calib-cov").empty())
+        {
+            if (calib.paramCovariance.empty())
+                throw UsageError("--calib-cov: the calibration has no covariance (give a file: --calib-cov FILE)");
+            e.paramCov = calib.paramCovariance;
+        }
+        else
+            e.paramCov = readParamCovariance(opts.str("calib-cov"), calib.model);
+    }
+    return e;
+}
+
+cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options& opts)
+{
+    if (method == "linear")
+        return LinearizationPropagator::create();
+    if (method == "unscented")
+    {
+        UnscentedPropagator::Params p;
+        p.alpha = opts.number("alpha");
+        p.beta = opts.number("beta");
+        p.kappa = opts.number("kappa");
+        return UnscentedPropagator::create(p);
+    }
+    if (method == "montecarlo")
+    {
+        MonteCarloPropagator::Params p;
+        const long long n = opts.integer("samples");
+        if (n < 2 || n > 100000000)
+            throw UsageError("--samples: must be between 2 and 10^8, got " + opts.str("samples"));
+        p.numSamples = (int)n;
+        p.seed = (int64)opts.integer("seed");
+        p.probability = probabilityOption(opts);
+        return MonteCarloPropagator::create(p);
+    }
+    throw UsageError("unknown method '" + method + "'");
+}
+
+std::vector<std::string> methodList(const Options& opts, const std::vector<std::string>& allowed)
+{
+    const std::string m = opts.str("method");
+    std::string names;
+    for (const std::string& a : allowed)
+        names += (names.empty() ? "" : "|") + a;
+    if (m == "all")
+    {
+        std::vector<std::string> all;
+        for (const std::string& a : allowed)
+            if (a != "all")
+                all.push_back(a);
+        return all;
+    }
+    std::vector<std::string> out;
+    for (const std::string& part : split(m, ','))
+    {
+        if (std::find(allowed.begin(), allowed.end(), part) == allowed.end() || part == "all")
+            throw UsageError("--method: '" + part + "' is not one of " + names);
+        out.push_back(part);
+    }
+    return out;
+}
+
+cv::Vec3d parsePoint(const std::string& text, const std::string& what)
+{
+    const std::vector<std::string> parts = split(text, ',');
+    if (parts.size() != 3)
+        throw UsageError(what + ": '" + text + "' is not x,y,z");
+    return cv::Vec3d(parseNumber(parts[0], what), parseNumber(parts[1], what), parseNumber(parts[2], what));
+}
+
+void withProgress(const std::string& label, const std::function<void()>& work)
+{
+    if (!isatty(2))
+    {
+        work();
+        return;
+    }
+    std::mutex mutex;
+    std::condition_variable cv;
+    bool done = false, printed = false;
+    const auto start = std::chrono::steady_clock::now();
+    std::thread ticker([&] {
+        std::unique_lock<std::mutex> lock(mutex);
+        while (!cv.wait_for(lock, std::chrono::seconds(1), [&] { return done; }))
+        {
+            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            std::cerr << "\r" << label << ": " << cv::format("%.0f", s) << " s" << std::flush;
+            printed = true;
+        }
+        if (printed)
+            std::cerr << "\r\033[K" << std::flush;
+    });
+    try
+    {
+        work();
+    }
+    catch (...)
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            done = true;
+        }
+        cv.notify_all();
+        ticker.join();
+        throw;
+    }
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        done = true;
+    }
+    cv.notify_all();
+    ticker.join();
+}
+
+}  // namespace su_tool

@@ -238,7 +238,7 @@ public:
         CV_WRAP Params() : numSamples(100000), seed(20181206), probability(0.9545), keepSamples(false), tolerance(0),
                            batchSize(10000), maxSamples(10000000) {}
         CV_PROP_RW int numSamples;      //!< samples in the fixed mode, >= 2. Default 10^5 (the paper's).
-        CV_PROP_RW int64 seed;          //!< random seed. Default 20181206.
+        CV_PROP_RW int seed;            //!< random seed. Default 20181206. int: OpenCV 4.6's cv2 cannot set int64
         CV_PROP_RW double probability;  //!< P of the percentile intervals, in (0, 1). Default 0.9545 (2 sigma).
         CV_PROP_RW bool keepSamples;    //!< keep the estimates and their Mahalanobis distances. Default false.
         /** Adaptive mode: the numerical tolerance delta (mm, or the measurement's unit) of every reported figure;

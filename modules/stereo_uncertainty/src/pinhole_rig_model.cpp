@@ -1,0 +1,879 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// PinholeRigModel: N pinhole views with OpenCV's distortion model (eq. (1) of Gorevoy et al. 2018).
+//
+// The forward map follows cv::projectPoints (OpenCV 4.x, cvProjectPoints2Internal) term by term, so that
+// both give the same pixel to rounding. Everything that does not depend on the point (rotation matrices and
+// their derivatives with respect to the rotation vector, tilt matrices, the projection centres) is computed
+// once per view at construction: projectPoint() and backprojectPoint() work on fixed-size types only.
+#include "precomp.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+
+namespace {
+
+const int kMaxDistCoeffs = 14;
+//! Tolerance of the rotation check on 3x3 inputs: max |R^T R - I| and |det R - 1|.
+const double kRotationTol = 1e-6;
+//! Tolerance of the camera-matrix structure check: A(1,0), A(2,0), A(2,1) zero and A(2,2) one.
+const double kCameraMatrixTol = 1e-12;
+//! Newton's method for the undistortion stops when the residual, converted to pixels, is below this.
+const double kUndistortTolPx = 1e-11;
+//! Iteration cap of the undistortion (realistic distortion converges in 3-6 iterations).
+const int kUndistortMaxIter = 50;
+//! An undistortion iterate with |x| + |y| beyond this (normalized coordinates, i.e. ~90 deg off axis) diverged.
+const double kUndistortMaxNorm = 1e6;
+
+const char* const kDistNames[kMaxDistCoeffs] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5",
+                                                "k6", "s1", "s2", "s3", "s4", "taux", "tauy"};
+
+bool isValidDistCount(int n)
+{
+    return n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14;
+}
+
+//! The calibrated values of one view, exactly what its block of k holds.
+struct ViewParams
+{
+    double fx = 1, fy = 1, cx = 0, cy = 0, skew = 0;
+    int numDist = 0;                       //!< 0, 4, 5, 8, 12 or 14
+    double k[kMaxDistCoeffs] = {0};        //!< OpenCV order; entries >= numDist are zero
+    Vec3d rvec, t;                         //!< world -> view: x = Rodrigues(rvec) X + t (mm)
+    Size size;                             //!< px; 0x0 unknown
+};
+
+//! One view with everything precomputed for the per-point functions.
+struct View
+{
+    ViewParams p;
+    int offset = 0;          //!< index of p.fx in k
+    bool rational = false;   //!< any of k4 k5 k6 nonzero
+    bool tilted = false;     //!< taux or tauy nonzero
+    Matx33d R;               //!< Rodrigues(rvec)
+    Matx33d dR[3];           //!< dR/drx, dR/dry, dR/drz
+    Vec3d centre;            //!< -R^T t, world frame, mm
+    Vec3d dCentre[3];        //!< d centre / dr_k = -(dR/dr_k)^T t
+    Matx33d tilt, dTiltX, dTiltY, invTilt;
+    double undistortTol = 0; //!< kUndistortTolPx in normalized units
+};
+
+//! Terms of OpenCV's distortion at one normalized point (x, y), kept for the derivatives.
+struct DistTerms
+{
+    double x, y, r2, r4, r6, a1, a2, a3, cdist, icdist2, g;
+    double xd0, yd0;  //!< the distorted point (before the tilt)
+};
+
+/** OpenCV's distortion of (x, y) in cvProjectPoints2Internal's order; the Jacobian d(xd0,yd0)/d(x,y) if J. */
+inline void distort(const View& V, double x, double y, DistTerms& d, Matx22d* J)
+{
+    const double* k = V.p.k;
+    d.x = x;
+    d.y = y;
+    d.r2 = x * x + y * y;
+    d.r4 = d.r2 * d.r2;
+    d.r6 = d.r4 * d.r2;
+    d.a1 = 2 * x * y;
+    d.a2 = d.r2 + 2 * x * x;
+    d.a3 = d.r2 + 2 * y * y;
+    d.cdist = 1 + k[0] * d.r2 + k[1] * d.r4 + k[4] * d.r6;
+    d.icdist2 = V.rational ? 1. / (1 + k[5] * d.r2 + k[6] * d.r4 + k[7] * d.r6) : 1.;
+    d.xd0 = x * d.cdist * d.icdist2 + k[2] * d.a1 + k[3] * d.a2 + k[8] * d.r2 + k[9] * d.r4;
+    d.yd0 = y * d.cdist * d.icdist2 + k[2] * d.a3 + k[3] * d.a1 + k[10] * d.r2 + k[11] * d.r4;
+    d.g = d.cdist * d.icdist2;
+    if (J)
+    {
+        // radial factor g(r2) = cdist / den: dg/dr2 = (dcdist - g * dden) / den
+        const double dcdist = k[0] + 2 * k[1] * d.r2 + 3 * k[4] * d.r4;
+        const double dden = k[5] + 2 * k[6] * d.r2 + 3 * k[7] * d.r4;
+        const double dg = (dcdist - d.g * dden) * d.icdist2;
+        const double dsx = k[8] + 2 * k[9] * d.r2, dsy = k[10] + 2 * k[11] * d.r2;  // thin prism, d/dr2
+        (*J)(0, 0) = d.g + 2 * x * x * dg + 2 * k[2] * y + 6 * k[3] * x + 2 * x * dsx;
+        (*J)(0, 1) = 2 * x * y * dg + 2 * k[2] * x + 2 * k[3] * y + 2 * y * dsx;
+        (*J)(1, 0) = 2 * x * y * dg + 2 * k[2] * x + 2 * k[3] * y + 2 * x * dsy;
+        (*J)(1, 1) = d.g + 2 * y * y * dg + 6 * k[2] * y + 2 * k[3] * x + 2 * y * dsy;
+    }
+}
+
+/** d(xd0, yd0)/d(coefficient i) for the first 12 coefficients (k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4). */
+inline Vec2d distortionPartial(int i, const DistTerms& d)
+{
+    switch (i)
+    {
+    case 0: return Vec2d(d.x * d.icdist2 * d.r2, d.y * d.icdist2 * d.r2);
+    case 1: return Vec2d(d.x * d.icdist2 * d.r4, d.y * d.icdist2 * d.r4);
+    case 2: return Vec2d(d.a1, d.a3);
+    case 3: return Vec2d(d.a2, d.a1);
+    case 4: return Vec2d(d.x * d.icdist2 * d.r6, d.y * d.icdist2 * d.r6);
+    case 5: return Vec2d(-d.x * d.g * d.icdist2 * d.r2, -d.y * d.g * d.icdist2 * d.r2);
+    case 6: return Vec2d(-d.x * d.g * d.icdist2 * d.r4, -d.y * d.g * d.icdist2 * d.r4);
+    case 7: return Vec2d(-d.x * d.g * d.icdist2 * d.r6, -d.y * d.g * d.icdist2 * d.r6);
+    case 8: return Vec2d(d.r2, 0);
+    case 9: return Vec2d(d.r4, 0);
+    case 10: return Vec2d(0, d.r2);
+    default: return Vec2d(0, d.r4);
+    }
+}
+
+/** Dehomogenized homography h(a) = (q0/q2, q1/q2), q = H (a0, a1, 1); its Jacobian d h/d a if J. */
+inline Vec2d applyHomography(const Matx33d& H, double a0, double a1, Vec3d& q, Matx22d* J)
+{
+    q = H * Vec3d(a0, a1, 1);
+    const double inv = q[2] != 0 ? 1. / q[2] : 1.;  // as cv::projectPoints
+    if (J)
+        for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c)
+                (*J)(r, c) = (H(r, c) * q[2] - H(2, c) * q[r]) * inv * inv;
+    return Vec2d(q[0] * inv, q[1] * inv);
+}
+
+/** d h/d tau of the tilt h(a; tau) at fixed a, given q = T (a, 1) and dT/dtau. */
+inline Vec2d tiltPartial(const Matx33d& dT, double a0, double a1, const Vec3d& q)
+{
+    const Vec3d dq = dT * Vec3d(a0, a1, 1);
+    const double inv = q[2] != 0 ? 1. / q[2] : 1.;
+    return Vec2d((dq[0] * q[2] - q[0] * dq[2]) * inv * inv, (dq[1] * q[2] - q[1] * dq[2]) * inv * inv);
+}
+
+/** The tilted-sensor matrix of OpenCV's CALIB_TILTED_MODEL, its derivatives and its inverse:
+T = P(R) R with R = Ry(tauY) Rx(tauX) and P(R) = [R22 0 -R02; 0 R22 -R12; 0 0 1]. */
+void tiltMatrices(double tauX, double tauY, Matx33d& T, Matx33d& dTdX, Matx33d& dTdY, Matx33d& Tinv)
+{
+    const double cX = std::cos(tauX), sX = std::sin(tauX), cY = std::cos(tauY), sY = std::sin(tauY);
+    const Matx33d rotX(1, 0, 0, 0, cX, sX, 0, -sX, cX), rotY(cY, 0, -sY, 0, 1, 0, sY, 0, cY);
+    const Matx33d dRotX(0, 0, 0, 0, -sX, cX, 0, -cX, -sX), dRotY(-sY, 0, -cY, 0, 0, 0, cY, 0, -sY);
+    const auto projZ = [](const Matx33d& M, double corner) {
+        return Matx33d(M(2, 2), 0, -M(0, 2), 0, M(2, 2), -M(1, 2), 0, 0, corner);
+    };
+    const Matx33d rotXY = rotY * rotX, dX = rotY * dRotX, dY = dRotY * rotX;
+    const Matx33d P = projZ(rotXY, 1);
+    T = P * rotXY;
+    dTdX = P * dX + projZ(dX, 0) * rotXY;
+    dTdY = P * dY + projZ(dY, 0) * rotXY;
+    const double inv = 1. / rotXY(2, 2);
+    Tinv = rotXY.t() * Matx33d(inv, 0, inv * rotXY(0, 2), 0, inv, inv * rotXY(1, 2), 0, 0, 1);
+}
+
+String describe(const Mat& m)
+{
+    if (m.empty())
+        return "an empty matrix";
+    return format("%dx%d %s", m.rows, m.cols,
+                  m.channels() == 1 ? depthToString(m.depth()) : typeToString(m.type()).c_str());
+}
+
+//! A 1-channel CV_64F copy of an input of depth CV_32F/CV_64F (multi-channel 1x1 / Nx1 inputs are unrolled).
+Mat toDouble(const Mat& m, const String& name)
+{
+    if (m.empty())
+        return Mat();
+    if (m.depth() != CV_32F && m.depth() != CV_64F)
+        CV_Error(Error::StsBadArg, format("%s must be CV_64F or CV_32F, got %s", name.c_str(), describe(m).c_str()));
+    Mat src = m;
+    if (m.channels() > 1)
+    {
+        if (m.rows != 1 && m.cols != 1)
+            CV_Error(Error::StsBadArg, format("%s must be a 1-channel matrix, got %s", name.c_str(), describe(m).c_str()));
+        src = m.reshape(1, 1);
+    }
+    Mat out;
+    src.convertTo(out, CV_64F);
+    return out;
+}
+
+void checkFinite(const Mat& m, const String& name)
+{
+    for (int r = 0; r < m.rows; ++r)
+        for (int c = 0; c < m.cols; ++c)
+            if (!std::isfinite(m.at<double>(r, c)))
+                CV_Error(Error::StsBadArg, format("%s must be finite, entry (%d,%d) is %g", name.c_str(), r, c,
+                                                  m.at<double>(r, c)));
+}
+
+void parseCameraMatrix(const Mat& in, const String& name, ViewParams& p)
+{
+    const Mat A = toDouble(in, name);
+    if (A.rows != 3 || A.cols != 3)
+        CV_Error(Error::StsBadSize, format("%s must be a 3x3 CV_64F matrix, got %s", name.c_str(), describe(in).c_str()));
+    checkFinite(A, name);
+    const double* a = A.ptr<double>();
+    if (std::abs(a[3]) > kCameraMatrixTol || std::abs(a[6]) > kCameraMatrixTol || std::abs(a[7]) > kCameraMatrixTol ||
+        std::abs(a[8] - 1) > kCameraMatrixTol)
+        CV_Error(Error::StsBadArg, format("%s must have the form [fx skew cx; 0 fy cy; 0 0 1], got A(1,0) = %g and "
+                                          "last row (%g, %g, %g)", name.c_str(), a[3], a[6], a[7], a[8]));
+    if (!(a[0] > 0) || !(a[4] > 0))
+        CV_Error(Error::StsBadArg, format("%s must have fx > 0 and fy > 0, got fx = %g, fy = %g", name.c_str(), a[0], a[4]));
+    p.fx = a[0];
+    p.skew = a[1];
+    p.cx = a[2];
+    p.fy = a[4];
+    p.cy = a[5];
+}
+
+void checkTilt(double tau, const String& name)
+{
+    if (!(std::abs(tau) < CV_PI / 2))
+        CV_Error(Error::StsBadArg, format("%s must be a tilt angle in (-pi/2, pi/2) rad, got %g", name.c_str(), tau));
+}
+
+void parseDistortion(const Mat& in, const String& name, ViewParams& p)
+{
+    const Mat D = toDouble(in, name);
+    const int n = (int)D.total();
+    if ((!D.empty() && D.rows != 1 && D.cols != 1) || !isValidDistCount(n))
+        CV_Error(Error::StsBadSize, format("%s must have 0, 4, 5, 8, 12 or 14 coefficients (a row or column vector), "
+                                           "got %s", name.c_str(), describe(in).c_str()));
+    if (n > 0)
+        checkFinite(D.reshape(1, 1), name);
+    p.numDist = n;
+    for (int i = 0; i < kMaxDistCoeffs; ++i)
+        p.k[i] = i < n ? D.at<double>(i) : 0.;
+    if (n == 14)
+    {
+        checkTilt(p.k[12], name + " (taux)");
+        checkTilt(p.k[13], name + " (tauy)");
+    }
+}
+
+Vec3d parseRotation(const Mat& in, const String& name)
+{
+    const Mat m = toDouble(in, name);
+    if (m.rows == 3 && m.cols == 3)
+    {
+        checkFinite(m, name);
+        const Matx33d R(m.ptr<double>());
+        const double orth = norm(R.t() * R - Matx33d::eye(), NORM_INF), det = determinant(R);
+        if (!(orth <= kRotationTol) || !(std::abs(det - 1) <= kRotationTol))
+            CV_Error(Error::StsBadArg, format("%s must be a rotation matrix to 1e-6: |R^T R - I| = %.3g (max entry), "
+                                              "det = %.9g", name.c_str(), orth, det));
+        Vec3d r;
+        Rodrigues(R, r);
+        return r;
+    }
+    if (m.total() == 3 && (m.rows == 1 || m.cols == 1))
+    {
+        checkFinite(m.reshape(1, 1), name);
+        return Vec3d(m.at<double>(0), m.at<double>(1), m.at<double>(2));
+    }
+    CV_Error(Error::StsBadSize, format("%s must be a 3x3 rotation matrix or a 3x1 rotation vector, got %s", name.c_str(),
+                                       describe(in).c_str()));
+}
+
+Vec3d parseTranslation(const Mat& in, const String& name)
+{
+    const Mat m = toDouble(in, name);
+    if (m.total() != 3 || (m.rows != 1 && m.cols != 1))
+        CV_Error(Error::StsBadSize, format("%s must be a 3x1 translation vector (mm), got %s", name.c_str(),
+                                           describe(in).c_str()));
+    checkFinite(m.reshape(1, 1), name);
+    return Vec3d(m.at<double>(0), m.at<double>(1), m.at<double>(2));
+}
+
+void checkImageSize(const Size& s, const String& name)
+{
+    if (!((s.width > 0 && s.height > 0) || (s.width == 0 && s.height == 0)))
+        CV_Error(Error::StsBadArg, format("%s must be positive, or 0x0 for unknown, got %dx%d", name.c_str(), s.width,
+                                          s.height));
+}
+
+//! The views' derived quantities, from their parameters.
+View makeView(const ViewParams& p, int offset)
+{
+    View V;
+    V.p = p;
+    V.offset = offset;
+    V.rational = p.k[5] != 0 || p.k[6] != 0 || p.k[7] != 0;
+    V.tilted = p.k[12] != 0 || p.k[13] != 0;
+    Matx33d R;
+    Matx<double, 3, 9> dRdr;
+    Rodrigues(p.rvec, R, dRdr);  // dRdr(k, 3*i + j) = dR(i,j)/dr_k
+    V.R = R;
+    for (int k = 0; k < 3; ++k)
+        V.dR[k] = Matx33d(&dRdr.val[9 * k]);
+    V.centre = -(R.t() * p.t);
+    for (int k = 0; k < 3; ++k)
+        V.dCentre[k] = -(V.dR[k].t() * p.t);
+    tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
+    V.undistortTol = kUndistortTolPx / std::max(p.fx, p.fy);
+    return V;
+}
+
+//! The entries of an array of arrays (vector<Mat>, vector<Vec3d>, vector<Matx33d>, ...), as matrices.
+std::vector<Mat> listOf(InputArrayOfArrays a)
+{
+    std::vector<Mat> out;
+    if (a.empty())
+        return out;
+    a.getMatVector(out);
+    if (a.kind() == _InputArray::STD_VECTOR)  // vector<Matx33d>: each entry comes as 1x9
+        for (Mat& m : out)
+            if (m.rows == 1 && m.cols == 9)
+                m = m.reshape(1, 3);
+    return out;
+}
+
+// ---- reading the module's file format -------------------------------------------------------------------------
+
+String nodeType(const FileNode& n)
+{
+    if (n.isInt()) return "an integer";
+    if (n.isReal()) return "a real number";
+    if (n.isString()) return format("the string \"%s\"", ((String)n).c_str());
+    if (n.isSeq()) return format("a sequence of %d", (int)n.size());
+    if (n.isMap()) return "a map";
+    return "nothing";
+}
+
+//! A matrix node: an opencv-matrix map or a sequence of numbers (returned as 1 x n). Empty Mat when absent.
+Mat readMatrix(const FileNode& n, const String& name)
+{
+    if (n.empty() || n.isNone())
+        return Mat();
+    Mat m;
+    if (n.isMap())
+    {
+        try
+        {
+            n >> m;
+        }
+        catch (const cv::Exception& e)
+        {
+            CV_Error(Error::StsParseError, format("%s must be an opencv-matrix: %s", name.c_str(), e.err.c_str()));
+        }
+        if (m.empty() && !(n["rows"].isInt() && n["cols"].isInt()))
+            CV_Error(Error::StsParseError, format("%s must be an opencv-matrix (rows, cols, dt, data)", name.c_str()));
+        if (m.empty())  // a legitimate 1x0 / 0x0 matrix
+            return Mat(1, 0, CV_64F);
+        return m;
+    }
+    if (n.isSeq())
+    {
+        m.create(1, (int)n.size(), CV_64F);
+        for (int i = 0; i < (int)n.size(); ++i)
+        {
+            const FileNode e = n[i];
+            if (!e.isReal() && !e.isInt())
+                CV_Error(Error::StsParseError, format("%s[%d] must be a number, got %s", name.c_str(), i,
+                                                      nodeType(e).c_str()));
+            m.at<double>(i) = (double)e;
+        }
+        return m;
+    }
+    CV_Error(Error::StsParseError, format("%s must be a matrix (an opencv-matrix or a sequence of numbers), got %s",
+                                          name.c_str(), nodeType(n).c_str()));
+}
+
+//! A sequence of 9 numbers becomes 3x3 (row-major); anything else is left as is.
+Mat as3x3(const Mat& m)
+{
+    return (m.rows == 1 && m.cols == 9) ? m.reshape(1, 3) : m;
+}
+
+int readInt(const FileNode& parent, const char* key, const String& parentName)
+{
+    const FileNode n = parent[key];
+    if (n.empty() || n.isNone())
+        return 0;
+    if (!n.isInt())
+        CV_Error(Error::StsParseError, format("%s.%s must be an integer, got %s", parentName.c_str(), key,
+                                              nodeType(n).c_str()));
+    return (int)n;
+}
+
+ViewParams readView(const FileNode& v, const String& name)
+{
+    if (!v.isMap())
+        CV_Error(Error::StsParseError, format("%s must be a map (image_width, image_height, camera_matrix, "
+                                              "distortion_coefficients, rotation, translation), got %s",
+                                              name.c_str(), nodeType(v).c_str()));
+    ViewParams p;
+    p.size = Size(readInt(v, "image_width", name), readInt(v, "image_height", name));
+    checkImageSize(p.size, name + ".image_width x image_height");
+
+    const String cmName = name + ".camera_matrix";
+    const Mat A = as3x3(readMatrix(v["camera_matrix"], cmName));
+    if (A.empty())
+        CV_Error(Error::StsParseError, format("%s is missing (a 3x3 CV_64F matrix)", cmName.c_str()));
+    parseCameraMatrix(A, cmName, p);
+
+    const String dName = name + ".distortion_coefficients";
+    parseDistortion(readMatrix(v["distortion_coefficients"], dName), dName, p);
+
+    const String rName = name + ".rotation", rvName = name + ".rotation_vector";
+    const Mat Rm = readMatrix(v["rotation"], rName), rv = readMatrix(v["rotation_vector"], rvName);
+    if (!Rm.empty() && !rv.empty())
+        CV_Error(Error::StsParseError, format("%s must have either rotation or rotation_vector, not both", name.c_str()));
+    if (!Rm.empty())
+    {
+        const Mat R3 = as3x3(Rm);
+        if (R3.rows != 3 || R3.cols != 3)
+            CV_Error(Error::StsBadSize, format("%s must be a 3x3 CV_64F matrix, got %s", rName.c_str(), describe(Rm).c_str()));
+        p.rvec = parseRotation(R3, rName);
+    }
+    else if (!rv.empty())
+    {
+        const Mat r = toDouble(rv, rvName);
+        if (r.total() != 3)
+            CV_Error(Error::StsBadSize, format("%s must be a 3x1 CV_64F vector, got %s", rvName.c_str(), describe(rv).c_str()));
+        p.rvec = parseRotation(r, rvName);
+    }
+    else
+        CV_Error(Error::StsParseError, format("%s must have rotation (3x3) or rotation_vector (3x1)", name.c_str()));
+
+    const String tName = name + ".translation";
+    const Mat t = readMatrix(v["translation"], tName);
+    if (t.empty())
+        CV_Error(Error::StsParseError, format("%s is missing (a 3x1 CV_64F vector, mm)", tName.c_str()));
+    p.t = parseTranslation(t, tName);
+    return p;
+}
+
+// ---- the model -----------------------------------------------------------------------------------------------
+
+class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel
+{
+public:
+    PinholeRigModel_Impl() {}
+    explicit PinholeRigModel_Impl(const std::vector<ViewParams>& params) { setViews(params); }
+
+    int numViews() const CV_OVERRIDE { return (int)views_.size(); }
+    Size imageSize(int view) const CV_OVERRIDE { return viewAt(view).p.size; }
+    bool hasExplicitForward() const CV_OVERRIDE { return true; }
+    int numParams() const CV_OVERRIDE { return numParams_; }
+    int paramOffset(int view) const CV_OVERRIDE { return viewAt(view).offset; }
+    bool empty() const CV_OVERRIDE { return views_.empty(); }
+    String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.PinholeRigModel"; }
+
+    bool isInImage(int view, const Point2d& p) const CV_OVERRIDE
+    {
+        const Size& s = viewAt(view).p.size;
+        if (s.width == 0 && s.height == 0)
+            return std::isfinite(p.x) && std::isfinite(p.y);
+        return p.x >= -0.5 && p.x <= s.width - 0.5 && p.y >= -0.5 && p.y <= s.height - 0.5;
+    }
+
+    std::vector<String> paramNames() const CV_OVERRIDE
+    {
+        static const char* const intrinsic[] = {"fx", "fy", "cx", "cy", "skew"};
+        static const char* const pose[] = {"rx", "ry", "rz", "tx", "ty", "tz"};
+        std::vector<String> names;
+        names.reserve(numParams_);
+        for (size_t i = 0; i < views_.size(); ++i)
+        {
+            const String pre = format("view%d.", (int)i);
+            for (const char* n : intrinsic) names.push_back(pre + n);
+            for (int j = 0; j < views_[i].p.numDist; ++j) names.push_back(pre + kDistNames[j]);
+            for (const char* n : pose) names.push_back(pre + n);
+        }
+        return names;
+    }
+
+    void getParams(OutputArray params) const CV_OVERRIDE
+    {
+        params.create(numParams_, 1, CV_64F);
+        Mat k = params.getMat();
+        for (const View& V : views_)
+        {
+            double* o = k.ptr<double>() + V.offset;
+            const ViewParams& p = V.p;
+            o[0] = p.fx; o[1] = p.fy; o[2] = p.cx; o[3] = p.cy; o[4] = p.skew;
+            for (int j = 0; j < p.numDist; ++j) o[5 + j] = p.k[j];
+            for (int j = 0; j < 3; ++j) { o[5 + p.numDist + j] = p.rvec[j]; o[8 + p.numDist + j] = p.t[j]; }
+        }
+    }
+
+    Ptr<ImageFormationModel> withParams(InputArray params) const CV_OVERRIDE
+    {
+        Mat k;
+        if (!params.empty())
+        {
+            const Mat m = params.getMat();
+            if (m.channels() != 1 || (m.depth() != CV_64F && m.depth() != CV_32F) || (m.rows != 1 && m.cols != 1))
+                CV_Error(Error::StsBadArg, format("params must be a 1-channel CV_64F vector of numParams() = %d entries, "
+                                                  "got %s", numParams_, describe(m).c_str()));
+            m.reshape(1, (int)m.total()).convertTo(k, CV_64F);
+        }
+        if ((int)k.total() != numParams_)
+            CV_Error(Error::StsBadArg, format("params must have numParams() = %d entries, got %d", numParams_,
+                                              (int)k.total()));
+        // The names are built only for an error message: withParams() runs once per Monte Carlo sample.
+        const auto name = [&](int i) { return paramNames()[i]; };
+        for (int i = 0; i < numParams_; ++i)
+            if (!std::isfinite(k.at<double>(i)))
+                CV_Error(Error::StsBadArg, format("params[%d] (%s) must be finite, got %g", i, name(i).c_str(),
+                                                  k.at<double>(i)));
+        std::vector<ViewParams> out(views_.size());
+        for (size_t v = 0; v < views_.size(); ++v)
+        {
+            const int o = views_[v].offset;
+            const double* a = k.ptr<double>() + o;
+            ViewParams& p = out[v];
+            p = views_[v].p;
+            for (int j = 0; j < 2; ++j)
+                if (!(a[j] > 0))
+                    CV_Error(Error::StsBadArg, format("params[%d] (%s) must be positive, got %g", o + j,
+                                                      name(o + j).c_str(), a[j]));
+            p.fx = a[0]; p.fy = a[1]; p.cx = a[2]; p.cy = a[3]; p.skew = a[4];
+            for (int j = 0; j < p.numDist; ++j) p.k[j] = a[5 + j];
+            if (p.numDist == 14)
+                for (int j = 12; j < 14; ++j)
+                    if (!(std::abs(p.k[j]) < CV_PI / 2))
+                        checkTilt(p.k[j], format("params[%d] (%s)", o + 5 + j, name(o + 5 + j).c_str()));
+            p.rvec = Vec3d(a[5 + p.numDist], a[6 + p.numDist], a[7 + p.numDist]);
+            p.t = Vec3d(a[8 + p.numDist], a[9 + p.numDist], a[10 + p.numDist]);
+        }
+        return makePtr<PinholeRigModel_Impl>(out);
+    }
+
+    Mat cameraMatrix(int view) const CV_OVERRIDE
+    {
+        const ViewParams& p = viewAt(view).p;
+        return Mat(Matx33d(p.fx, p.skew, p.cx, 0, p.fy, p.cy, 0, 0, 1), true);
+    }
+
+    Mat distCoeffs(int view) const CV_OVERRIDE
+    {
+        const ViewParams& p = viewAt(view).p;
+        if (p.numDist == 0)
+            return Mat();
+        return Mat(1, p.numDist, CV_64F, const_cast<double*>(p.k)).clone();
+    }
+
+    void getPose(int view, OutputArray R, OutputArray t) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        Mat(V.R, true).copyTo(R);
+        Mat(V.p.t, true).copyTo(t);
+    }
+
+    int projectPoint(int view, const Vec3d& X, Vec2d& imagePoint, Matx23d* dPoint, double* dParams) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        const ViewParams& p = V.p;
+        if (!(std::isfinite(X[0]) && std::isfinite(X[1]) && std::isfinite(X[2])))
+            return STATUS_INVALID_INPUT;
+        const Vec3d xc = V.R * X + p.t;
+        if (!(xc[2] > 0))
+            return STATUS_BEHIND_VIEW;
+        const double iz = 1. / xc[2];
+        const double x = xc[0] * iz, y = xc[1] * iz;
+        const bool needJ = dPoint || dParams;
+        DistTerms d;
+        Matx22d Jd;
+        distort(V, x, y, d, needJ ? &Jd : 0);
+        double xd = d.xd0, yd = d.yd0;
+        Vec3d q(d.xd0, d.yd0, 1);
+        Matx22d Jt = Matx22d::eye();
+        if (V.tilted)
+        {
+            const Vec2d h = applyHomography(V.tilt, d.xd0, d.yd0, q, needJ ? &Jt : 0);
+            xd = h[0];
+            yd = h[1];
+        }
+        imagePoint[0] = xd * p.fx + p.skew * yd + p.cx;
+        imagePoint[1] = yd * p.fy + p.cy;
+        if (!(std::isfinite(imagePoint[0]) && std::isfinite(imagePoint[1])))
+            return STATUS_BEHIND_VIEW;  // x/z overflowed: the point is (numerically) in the plane z = 0
+        if (!needJ)
+            return STATUS_OK;
+
+        const Matx22d Ja(p.fx, p.skew, 0, p.fy);
+        const Matx22d M = Ja * Jt;                                   // d(u,v)/d(xd0,yd0)
+        const Matx23d Jproj(iz, 0, -x * iz, 0, iz, -y * iz);         // d(x,y)/d(camera-frame point)
+        const Matx23d Jc = (M * Jd) * Jproj;                         // d(u,v)/d(camera-frame point)
+        if (dPoint)
+            *dPoint = Jc * V.R;
+        if (dParams)
+        {
+            const int np = numParams_;
+            std::fill(dParams, dParams + 2 * np, 0.);
+            double* r0 = dParams + V.offset;
+            double* r1 = dParams + np + V.offset;
+            r0[0] = xd;                 // fx
+            r1[1] = yd;                 // fy
+            r0[2] = 1;                  // cx
+            r1[3] = 1;                  // cy
+            r0[4] = yd;                 // skew
+            const int nRadial = std::min(p.numDist, 12);
+            for (int j = 0; j < nRadial; ++j)
+            {
+                const Vec2d du = M * distortionPartial(j, d);
+                r0[5 + j] = du[0];
+                r1[5 + j] = du[1];
+            }
+            if (p.numDist == 14)
+            {
+                const Vec2d dx = Ja * tiltPartial(V.dTiltX, d.xd0, d.yd0, q);
+                const Vec2d dy = Ja * tiltPartial(V.dTiltY, d.xd0, d.yd0, q);
+                r0[17] = dx[0]; r1[17] = dx[1];
+                r0[18] = dy[0]; r1[18] = dy[1];
+            }
+            const int o = 5 + p.numDist;
+            for (int k = 0; k < 3; ++k)
+            {
+                const Vec2d dr = Jc * (V.dR[k] * X);
+                r0[o + k] = dr[0];
+                r1[o + k] = dr[1];
+                r0[o + 3 + k] = Jc(0, k);
+                r1[o + 3 + k] = Jc(1, k);
+            }
+        }
+        return STATUS_OK;
+    }
+
+    int backprojectPoint(int view, const Vec2d& imagePoint, Ray& ray, Matx<double, 6, 2>* dImage,
+                         double* dParams) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        const ViewParams& p = V.p;
+        if (!(std::isfinite(imagePoint[0]) && std::isfinite(imagePoint[1])))
+            return STATUS_INVALID_INPUT;
+        const bool needJ = dImage || dParams;
+        // 1. undo the camera matrix
+        const double yd = (imagePoint[1] - p.cy) / p.fy;
+        const double xd = (imagePoint[0] - p.cx - p.skew * yd) / p.fx;
+        // 2. undo the tilt (an exact homography)
+        double xd0 = xd, yd0 = yd;
+        Matx22d Jti = Matx22d::eye();  // d(xd0,yd0)/d(xd,yd)
+        if (V.tilted)
+        {
+            Vec3d qi;
+            const Vec2d a = applyHomography(V.invTilt, xd, yd, qi, needJ ? &Jti : 0);
+            xd0 = a[0];
+            yd0 = a[1];
+        }
+        // 3. undo the distortion: Newton's method on D(x, y) = (xd0, yd0), started at (xd0, yd0)
+        const double tol = std::max(V.undistortTol, 8 * DBL_EPSILON * (1 + std::abs(xd0) + std::abs(yd0)));
+        double x = xd0, y = yd0;
+        DistTerms d;
+        Matx22d Jd;
+        bool converged = false;
+        for (int it = 0; it < kUndistortMaxIter; ++it)
+        {
+            distort(V, x, y, d, &Jd);
+            const double ex = d.xd0 - xd0, ey = d.yd0 - yd0;
+            if (std::max(std::abs(ex), std::abs(ey)) <= tol)
+            {
+                converged = true;
+                break;
+            }
+            const double det = Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0);
+            if (!(std::abs(det) > 0))
+                break;
+            x -= (Jd(1, 1) * ex - Jd(0, 1) * ey) / det;
+            y -= (Jd(0, 0) * ey - Jd(1, 0) * ex) / det;
+            if (!(std::abs(x) + std::abs(y) <= kUndistortMaxNorm))
+                break;  // diverged (or NaN)
+        }
+        // Accept only the branch of the distortion that contains the image centre: the map must keep its
+        // orientation (det > 0) and not fold the point through the axis (radial factor > 0).
+        const double detD = Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0);
+        if (!converged || !(detD > 0) || !(d.g > 0))
+            return STATUS_NO_CONVERGENCE;
+        // 4. the ray
+        const Matx33d Rt = V.R.t();
+        const Vec3d w = Rt * Vec3d(x, y, 1);
+        const double nw = std::sqrt(w.dot(w));
+        const Vec3d v = w * (1. / nw);
+        ray.c = V.centre;
+        ray.v = v;
+        if (!needJ)
+            return STATUS_OK;
+
+        const Matx33d Pv = (Matx33d::eye() - v * v.t()) * (1. / nw);  // dv/dw
+        const Matx32d dvdxy = Pv * Matx32d(Rt(0, 0), Rt(0, 1), Rt(1, 0), Rt(1, 1), Rt(2, 0), Rt(2, 1));
+        const Matx22d JdInv = Jd.inv(DECOMP_LU);                      // d(x,y)/d(xd0,yd0)
+        const Matx32d Jv = dvdxy * (JdInv * Jti);                      // dv/d(xd,yd)
+        const double ifx = 1. / p.fx, ify = 1. / p.fy;
+        if (dImage)
+        {
+            const Matx22d Ainv(ifx, -p.skew * ifx * ify, 0, ify);      // d(xd,yd)/d(u,v)
+            const Matx32d dv = Jv * Ainv;
+            *dImage = Matx<double, 6, 2>::zeros();
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 2; ++c)
+                    (*dImage)(3 + r, c) = dv(r, c);
+        }
+        if (dParams)
+        {
+            const int np = numParams_;
+            std::fill(dParams, dParams + 6 * np, 0.);
+            double* rows[6];
+            for (int r = 0; r < 6; ++r)
+                rows[r] = dParams + r * np + V.offset;
+            const auto putV = [&](int col, const Vec3d& dv) {
+                for (int r = 0; r < 3; ++r) rows[3 + r][col] = dv[r];
+            };
+            // camera matrix: d(xd,yd)/d(fx, fy, cx, cy, skew)
+            const Vec2d dA[5] = {Vec2d(-xd * ifx, 0), Vec2d(p.skew * yd * ifx * ify, -yd * ify), Vec2d(-ifx, 0),
+                                 Vec2d(p.skew * ifx * ify, -ify), Vec2d(-yd * ifx, 0)};
+            for (int j = 0; j < 5; ++j)
+                putV(j, Jv * dA[j]);
+            // distortion coefficients (implicit function theorem on D(x; k) = (xd0, yd0))
+            const int nRadial = std::min(p.numDist, 12);
+            for (int j = 0; j < nRadial; ++j)
+                putV(5 + j, dvdxy * (JdInv * -distortionPartial(j, d)));
+            if (p.numDist == 14)
+            {
+                // h(xd0; tau) = (xd, yd) held fixed: d(xd0)/dtau = -Jt^-1 dh/dtau = -Jti dh/dtau
+                Vec3d q;
+                applyHomography(V.tilt, xd0, yd0, q, 0);
+                putV(17, dvdxy * (JdInv * (Jti * -tiltPartial(V.dTiltX, xd0, yd0, q))));
+                putV(18, dvdxy * (JdInv * (Jti * -tiltPartial(V.dTiltY, xd0, yd0, q))));
+            }
+            // pose: c = -R^T t, v = normalize(R^T m)
+            const int o = 5 + p.numDist;
+            const Vec3d m(x, y, 1);
+            for (int k = 0; k < 3; ++k)
+            {
+                for (int r = 0; r < 3; ++r)
+                {
+                    rows[r][o + k] = V.dCentre[k][r];
+                    rows[r][o + 3 + k] = -Rt(r, k);
+                }
+                putV(o + k, Pv * (V.dR[k].t() * m));
+            }
+        }
+        return STATUS_OK;
+    }
+
+    void write(FileStorage& fs) const CV_OVERRIDE
+    {
+        fs << "model" << "pinhole_rig";
+        fs << "views" << "[";
+        for (int i = 0; i < numViews(); ++i)
+        {
+            const View& V = views_[i];
+            const Mat D = V.p.numDist ? distCoeffs(i) : Mat(1, 0, CV_64F);
+            fs << "{";
+            fs << "image_width" << V.p.size.width << "image_height" << V.p.size.height;
+            fs << "camera_matrix" << cameraMatrix(i);
+            fs << "distortion_coefficients" << D;
+            fs << "rotation" << Mat(V.R);
+            fs << "translation" << Mat(V.p.t);
+            fs << "}";
+        }
+        fs << "]";
+    }
+
+    /** Writes the module's format at the root of the file. Algorithm::save() would nest it under
+    getDefaultName(), which FileStorage rejects as a key (it contains a '.'). */
+    void save(const String& filename) const CV_OVERRIDE
+    {
+        FileStorage fs(filename, FileStorage::WRITE);
+        if (!fs.isOpened())
+            CV_Error(Error::StsError, format("%s: cannot open the file for writing", filename.c_str()));
+        write(fs);
+    }
+
+    void read(const FileNode& fn) CV_OVERRIDE
+    {
+        if (!fn.isMap())
+            CV_Error(Error::StsParseError, format("a pinhole rig must be a map with the keys model and views, got %s",
+                                                  nodeType(fn).c_str()));
+        const FileNode m = fn["model"];
+        if (!m.isString())
+            CV_Error(Error::StsParseError, format("model must be the string \"pinhole_rig\", got %s", nodeType(m).c_str()));
+        if ((String)m != "pinhole_rig")
+            CV_Error(Error::StsParseError, format("model must be \"pinhole_rig\", got \"%s\"", ((String)m).c_str()));
+        const FileNode vs = fn["views"];
+        if (!vs.isSeq() || vs.size() == 0)
+            CV_Error(Error::StsParseError, format("views must be a non-empty sequence of maps (one per view), got %s",
+                                                  nodeType(vs).c_str()));
+        std::vector<ViewParams> params;
+        for (int i = 0; i < (int)vs.size(); ++i)
+            params.push_back(readView(vs[i], format("views[%d]", i)));
+        setViews(params);
+    }
+
+private:
+    const View& viewAt(int view) const
+    {
+        if ((unsigned)view >= views_.size())
+            CV_Error(Error::StsOutOfRange, format("view must be in [0, %d), got %d", (int)views_.size(), view));
+        return views_[view];
+    }
+
+    void setViews(const std::vector<ViewParams>& params)
+    {
+        std::vector<View> views;
+        views.reserve(params.size());
+        int offset = 0;
+        for (const ViewParams& p : params)
+        {
+            views.push_back(makeView(p, offset));
+            offset += 11 + p.numDist;
+        }
+        views_.swap(views);
+        numParams_ = offset;
+    }
+
+    std::vector<View> views_;
+    int numParams_ = 0;
+};
+
+}  // namespace
+
+Ptr<PinholeRigModel> PinholeRigModel::create(InputArray cameraMatrix1, InputArray distCoeffs1,
+                                             InputArray cameraMatrix2, InputArray distCoeffs2,
+                                             const Size& imageSize, InputArray R, InputArray T)
+{
+    std::vector<ViewParams> p(2);
+    checkImageSize(imageSize, "imageSize");
+    parseCameraMatrix(cameraMatrix1.getMat(), "cameraMatrix1", p[0]);
+    parseDistortion(distCoeffs1.getMat(), "distCoeffs1", p[0]);
+    parseCameraMatrix(cameraMatrix2.getMat(), "cameraMatrix2", p[1]);
+    parseDistortion(distCoeffs2.getMat(), "distCoeffs2", p[1]);
+    if (R.empty())
+        CV_Error(Error::StsBadArg, "R must be a 3x3 rotation matrix or a 3x1 rotation vector, got an empty matrix");
+    if (T.empty())
+        CV_Error(Error::StsBadArg, "T must be a 3x1 translation vector (mm), got an empty matrix");
+    p[1].rvec = parseRotation(R.getMat(), "R");
+    p[1].t = parseTranslation(T.getMat(), "T");
+    p[0].size = p[1].size = imageSize;
+    return makePtr<PinholeRigModel_Impl>(p);
+}
+
+Ptr<PinholeRigModel> PinholeRigModel::createMultiView(InputArrayOfArrays cameraMatrices, InputArrayOfArrays distCoeffs,
+                                                      const std::vector<Size>& imageSizes, InputArrayOfArrays rvecs,
+                                                      InputArrayOfArrays tvecs)
+{
+    const std::vector<Mat> A = listOf(cameraMatrices), D = listOf(distCoeffs), Rv = listOf(rvecs), Tv = listOf(tvecs);
+    const int n = (int)A.size();
+    if (n < 1)
+        CV_Error(Error::StsBadArg, "cameraMatrices must hold at least one 3x3 camera matrix, got none");
+    if (!D.empty() && (int)D.size() != n)
+        CV_Error(Error::StsBadArg, format("distCoeffs must have one entry per view (%d) or none, got %d", n, (int)D.size()));
+    if (!imageSizes.empty() && (int)imageSizes.size() != n)
+        CV_Error(Error::StsBadArg, format("imageSizes must have one entry per view (%d) or none, got %d", n,
+                                          (int)imageSizes.size()));
+    if ((int)Rv.size() != n)
+        CV_Error(Error::StsBadArg, format("rvecs must have one entry per view (%d), got %d", n, (int)Rv.size()));
+    if ((int)Tv.size() != n)
+        CV_Error(Error::StsBadArg, format("tvecs must have one entry per view (%d), got %d", n, (int)Tv.size()));
+    std::vector<ViewParams> p(n);
+    for (int i = 0; i < n; ++i)
+    {
+        parseCameraMatrix(A[i], format("cameraMatrices[%d]", i), p[i]);
+        if (!D.empty())
+            parseDistortion(D[i], format("distCoeffs[%d]", i), p[i]);
+        if (!imageSizes.empty())
+        {
+            checkImageSize(imageSizes[i], format("imageSizes[%d]", i));
+            p[i].size = imageSizes[i];
+        }
+        p[i].rvec = parseRotation(Rv[i], format("rvecs[%d]", i));
+        p[i].t = parseTranslation(Tv[i], format("tvecs[%d]", i));
+    }
+    return makePtr<PinholeRigModel_Impl>(p);
+}
+
+Ptr<PinholeRigModel> PinholeRigModel::create()
+{
+    return makePtr<PinholeRigModel_Impl>();
+}
+
+}  // namespace stereo_uncertainty
+}  // namespace cv

@@ -92,7 +92,10 @@ cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options
         if (n < 2 || n > 100000000)
             throw UsageError("--samples: must be between 2 and 10^8, got " + opts.str("samples"));
         p.numSamples = (int)n;
-        p.seed = (int64)opts.integer("seed");
+        const long long seed = opts.integer("seed");
+        if (seed < 0 || seed > 2147483647)
+            throw UsageError("--seed: must be between 0 and 2^31-1, got " + opts.str("seed"));
+        p.seed = (int)seed;
         p.probability = probabilityOption(opts);
         return MonteCarloPropagator::create(p);
     }

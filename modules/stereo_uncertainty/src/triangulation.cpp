@@ -63,15 +63,18 @@ public:
 
     bool compute(InputArray param, OutputArray err, OutputArray J) const CV_OVERRIDE
     {
-        Mat r, Rx;
-        if (!problem_.residual(point(param.getMat()), r, J.needed() ? &Rx : 0))
-            return false;
-        r.copyTo(err);
+        const int n2 = 2 * problem_.numViews();
+        err.create(n2, 1, CV_64F);
+        Mat r = err.getMat(), Rx;
         if (J.needed())
         {
-            Rx *= scale_;
-            Rx.copyTo(J);
+            J.create(n2, 3, CV_64F);
+            Rx = J.getMat();
         }
+        if (!problem_.residual(point(param.getMat()), r.ptr<double>(), Rx.empty() ? 0 : Rx.ptr<double>()))
+            return false;
+        if (!Rx.empty())
+            Rx *= scale_;
         return true;
     }
 
@@ -110,13 +113,24 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
 
     // Converged means the Gauss-Newton step at the result is negligible (LMSolver also stops on a tiny
     // damped step far from the optimum, or after maxIterations).
-    Mat r, J;
-    if (!cb->compute(param, r, J))
+    const int n2 = 2 * numViews_;
+    AutoBuffer<double, 64> buf(4 * n2);
+    double *r = buf.data(), *J = r + n2;
+    if (!problem.residual(x, r, J))
         return STATUS_NO_CONVERGENCE;
-    Mat step;
-    if (!solve(J.t() * J, J.t() * r, step, DECOMP_CHOLESKY))
+    Matx33d JtJ = Matx33d::zeros();
+    Vec3d Jtr(0, 0, 0);
+    for (int a = 0; a < n2; ++a)
+        for (int b = 0; b < 3; ++b)
+        {
+            Jtr[b] += J[3 * a + b] * r[a];
+            for (int c = 0; c < 3; ++c)
+                JtJ(b, c) += J[3 * a + b] * J[3 * a + c];
+        }
+    Vec3d step;
+    if (!solve(JtJ, Jtr, step, DECOMP_CHOLESKY))
         return STATUS_PARALLEL_RAYS;
-    if (!(norm(step, NORM_INF) <= 1e-8))  // relative to 1 + |x0|, as param is
+    if (!(norm(step, NORM_INF) <= 1e-8 * scale))  // relative to 1 + |x0|
         return STATUS_NO_CONVERGENCE;
     if (!problem.inFrontOfAllViews(x))
         return STATUS_BEHIND_VIEW;

@@ -74,10 +74,20 @@ int TriangulationProblem::midpoint(Vec3d& x) const
 
 bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const
 {
-    const int n = (int)rays_.size();
-    Mat e(2 * n, 1, CV_64F), Je;
+    const int n2 = 2 * (int)rays_.size();
+    r.create(n2, 1, CV_64F);
     if (Rx)
-        Je.create(2 * n, 3, CV_64F);
+        Rx->create(n2, 3, CV_64F);
+    return residual(x, r.ptr<double>(), Rx ? Rx->ptr<double>() : 0);
+}
+
+bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
+{
+    const int n = (int)rays_.size(), n2 = 2 * n;
+    // Unwhitened residual e and de/dx, then r = W e with W lower triangular.
+    AutoBuffer<double, 64> buf(n2 * 4);
+    double* e = buf.data();
+    double* Je = e + n2;
     for (int i = 0; i < n; ++i)
     {
         Vec2d y;
@@ -98,21 +108,40 @@ bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const
             const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
             if (!(std::abs(det) > 0))
                 return false;
-            const Matx22d Minv = M.inv();
+            const Matx22d Minv(M(1, 1) / det, -M(0, 1) / det, -M(1, 0) / det, M(0, 0) / det);
             y = Minv * (ray.Et * d);
             if (Rx)
                 dy = -1.0 * (Minv * (ray.Et + (ray.Q * y) * ray.v.t()));
         }
-        e.at<double>(2 * i) = y[0];
-        e.at<double>(2 * i + 1) = y[1];
+        e[2 * i] = y[0];
+        e[2 * i + 1] = y[1];
         if (Rx)
             for (int a = 0; a < 2; ++a)
                 for (int b = 0; b < 3; ++b)
-                    Je.at<double>(2 * i + a, b) = dy(a, b);
+                    Je[3 * (2 * i + a) + b] = dy(a, b);
     }
-    r = whiten_ * e;
-    if (Rx)
-        *Rx = whiten_ * Je;
+    for (int a = 0; a < n2; ++a)
+    {
+        const double* w = whiten_.ptr<double>(a);
+        double acc = 0, j0 = 0, j1 = 0, j2 = 0;
+        for (int b = 0; b <= a; ++b)
+        {
+            acc += w[b] * e[b];
+            if (Rx)
+            {
+                j0 += w[b] * Je[3 * b];
+                j1 += w[b] * Je[3 * b + 1];
+                j2 += w[b] * Je[3 * b + 2];
+            }
+        }
+        r[a] = acc;
+        if (Rx)
+        {
+            Rx[3 * a] = j0;
+            Rx[3 * a + 1] = j1;
+            Rx[3 * a + 2] = j2;
+        }
+    }
     return true;
 }
 

@@ -56,6 +56,8 @@ public:
     /** Whitened residual r (2N) and, if Rx is not null, dr/dx (2N x 3 CV_64F) at x. False where the cost is
     undefined (a view cannot project x; M_i singular). */
     bool residual(const Vec3d& x, Mat& r, Mat* Rx) const;
+    //! The same into caller buffers: r (2N values), Rx (2N x 3 row-major, or null). No allocation.
+    bool residual(const Vec3d& x, double* r, double* Rx) const;
 
     /** dr/dp (2N x 2N) and, if Rk is not null, dr/dk (2N x numParams) at x: exact at a zero residual, the
     Gauss-Newton parts otherwise (see the file comment). Rk needs init(..., withParamJacobians = true). */

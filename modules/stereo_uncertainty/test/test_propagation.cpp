@@ -84,7 +84,7 @@ Mat imagePointsOf(const ImageFormationModel& model, const Vec3d& X)
     return p;
 }
 
-double maxAbs(const Mat& a) { return norm(a, NORM_INF); }
+double maxAbs(const Mat& a) { return cv::norm(a, NORM_INF); }
 
 TEST(StereoUncertainty_Propagation, linearModelIsExactForLinearizationAndUnscented)
 {
@@ -376,11 +376,11 @@ TEST(StereoUncertainty_MonteCarloPropagator, independentOfThreadCountAndReproduc
     setNumThreads(std::max(2, threads));
     const PointUncertainty b = mc->propagatePoint(tri, p, errors);
     setNumThreads(threads);
-    EXPECT_EQ(0.0, norm(a.mean - b.mean));
-    EXPECT_EQ(0.0, norm(Mat(a.covariance), Mat(b.covariance), NORM_INF));
+    EXPECT_EQ(0.0, cv::norm(a.mean - b.mean));
+    EXPECT_EQ(0.0, cv::norm(Mat(a.covariance), Mat(b.covariance), NORM_INF));
     mp.seed = 99;
     const PointUncertainty c = MonteCarloPropagator::create(mp)->propagatePoint(tri, p, errors);
-    EXPECT_NE(0.0, norm(a.mean - c.mean));
+    EXPECT_NE(0.0, cv::norm(a.mean - c.mean));
     // Another seed: the two runs agree within 4 of their combined standard errors.
     for (int ax = 0; ax < 3; ++ax)
     {
@@ -471,7 +471,7 @@ TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
     errors.paramCov = covK;
     const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(Triangulator::create(rig, errors.imagePointCov), p, errors);
     EXPECT_LE(maxAbs(C.reshape(1, 3) - Mat(u.covariance)), 1e-9 * maxAbs(Mat(u.covariance)));
-    EXPECT_LE(norm(Vec3d(X.at<double>(0), X.at<double>(1), X.at<double>(2)) - Vec3d(20, 30, 1500)), 1e-6);
+    EXPECT_LE(cv::norm(Vec3d(X.at<double>(0), X.at<double>(1), X.at<double>(2)) - Vec3d(20, 30, 1500)), 1e-6);
 }
 
 // ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----

@@ -105,7 +105,7 @@ TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperRig)
             ASSERT_TRUE(projectAll(*rig, X, p));
             Vec3d x;
             ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x)) << "cost " << cost << " X " << X;
-            worst = std::max(worst, norm(x - X));
+            worst = std::max(worst, cv::norm(x - X));
         }
         EXPECT_LT(worst, kNoiseFreeTolMm) << "cost " << cost;
     }
@@ -199,7 +199,7 @@ void expectLowerErrorThanDlt(const Ptr<PinholeRigModel>& pin, int reps, double m
         const Vec3d o(ours.at<double>(i, 0), ours.at<double>(i, 1), ours.at<double>(i, 2));
         const double w = X4.at<double>(3, i);
         const Vec3d d(X4.at<double>(0, i) / w, X4.at<double>(1, i) / w, X4.at<double>(2, i) / w);
-        const double eo = std::pow(norm(o - truth[i]), 2), ed = std::pow(norm(d - truth[i]), 2);
+        const double eo = std::pow(cv::norm(o - truth[i]), 2), ed = std::pow(cv::norm(d - truth[i]), 2);
         seOurs += eo;
         seDlt += ed;
         sumD += ed - eo;
@@ -253,7 +253,7 @@ TEST(StereoUncertainty_Triangulator, costsAgreeToFirstOrderOnNoisyData)
         ASSERT_EQ(STATUS_OK, tb->triangulatePoint(p.data(), xb));
         // sigma_z at z with baseline B, focal f: z^2 sigma_p / (f B) ~ first-order depth error.
         const double sigmaZ = X[2] * X[2] * sigma * std::sqrt(2.0) / (4166.67 * 200.0);
-        EXPECT_LT(norm(xr - xb), 0.02 * sigmaZ) << X;
+        EXPECT_LT(cv::norm(xr - xb), 0.02 * sigmaZ) << X;
     }
 }
 
@@ -277,8 +277,8 @@ TEST(StereoUncertainty_Triangulator, resultIndependentOfThreadCount)
     setNumThreads(std::max(2, threads));
     triangulatePoints(rig, P, X2, S2);
     setNumThreads(threads);
-    EXPECT_EQ(0, norm(X1, X2, NORM_INF));
-    EXPECT_EQ(0, norm(S1, S2, NORM_INF));
+    EXPECT_EQ(0, cv::norm(X1, X2, NORM_INF));
+    EXPECT_EQ(0, cv::norm(S1, S2, NORM_INF));
 }
 
 TEST(StereoUncertainty_Triangulator, batchKeepsGoingPastInvalidInput)

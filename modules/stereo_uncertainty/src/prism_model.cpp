@@ -95,6 +95,12 @@ class PrismModelImpl CV_FINAL : public PrismModel
 {
 public:
     explicit PrismModelImpl(const Geometry& g) { setGeometry(g); }
+    /** A model of geometry g whose ray-aiming starts are taken from `startsOf` instead of being fitted again:
+    withParams() for the small perturbations of Monte Carlo and the unscented transform, where fitting the
+    start (a 41x41 trace and a least-squares fit per view) would cost a hundred times the projection. The
+    start is only an initial guess: aim() converges from it (or retries from the centre pixel) to the same
+    pixel, or reports failure. */
+    PrismModelImpl(const Geometry& g, const PrismModelImpl& startsOf) { setGeometry(g, &startsOf); }
 
     // ---- ImageFormationModel ----
     int numViews() const CV_OVERRIDE { return 2; }
@@ -128,7 +134,7 @@ public:
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.PrismModel"; }
 
 private:
-    void setGeometry(const Geometry& g);
+    void setGeometry(const Geometry& g, const PrismModelImpl* startsOf = 0);
     void buildStart(int view);
     int aim(int view, const V3& x, V2& p, V3& c, V3& v) const;
     static void checkView(int view)
@@ -204,7 +210,7 @@ static Plane makePlane(const Vec3d& normal, double offset, const char* normalFie
     return p;
 }
 
-void PrismModelImpl::setGeometry(const Geometry& g)
+void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* startsOf)
 {
     checkFinite(g.fx, "fx");
     checkFinite(g.fy, "fy");
@@ -285,7 +291,19 @@ void PrismModelImpl::setGeometry(const Geometry& g)
                             f.surface));
         const Plane& exitPlane = ch_[view].plane[1];
         ch_[view].sceneSide = exitPlane.n.dot(v) > 0 ? 1.0 : -1.0;
-        buildStart(view);
+        if (startsOf)
+        {
+            const Channel& from = startsOf->ch_[view];
+            ch_[view].centre = from.centre;
+            ch_[view].poly = from.poly;
+            for (int a = 0; a < 2; ++a)
+            {
+                ch_[view].tanMin[a] = from.tanMin[a];
+                ch_[view].tanMax[a] = from.tanMax[a];
+            }
+        }
+        else
+            buildStart(view);
     }
 }
 
@@ -423,7 +441,7 @@ Ptr<ImageFormationModel> PrismModelImpl::withParams(InputArray params) const
                                           g.fx > 0 ? "fy" : "fx", g.fx > 0 ? g.fy : g.fx));
     if (!(g.glassIndex >= 1))
         CV_Error(Error::StsBadArg, format("params[%d] (n_g) must be >= 1, got %g", K_NG, g.glassIndex));
-    return makePtr<PrismModelImpl>(g);
+    return makePtr<PrismModelImpl>(g, *this);
 }
 
 // ---- the trace ----------------------------------------------------------------------------------------

@@ -127,7 +127,8 @@ CV_EXPORTS_W Ptr<ImageFormationModel> readModel(const String& source);
   (0.1, 0, 0, 0, 0). The world frame is camera 1's (view 0). Camera 2 (view 1) is centred at (200, 0, 0) mm and
   turned by 0.1 rad about the y axis toward camera 1: R = Ry(0.1) = [cos 0.1, 0, sin 0.1; 0, 1, 0; -sin 0.1, 0,
   cos 0.1], T = -R (200, 0, 0)^T, x2 = R x1 + T.
-- "paper-endoscope": the canonical prism endoscope (PrismModel), when the prism model is built in.
+- "paper-endoscope": the canonical prism endoscope of the project's specification, PrismModel::create() with
+  the default PrismModel::Geometry() (see PrismModel).
 
 @throws cv::Exception (StsBadArg) for an unknown name; the message lists the accepted names.
  */

@@ -130,9 +130,36 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
 
 namespace {
 
+//! propagatePoints() of every propagator of the module: the estimate of the identity, reshaped to points.
+PointSetUncertainty propagatePointsWith(const detail::PropagatorCore& core, int method, const Ptr<Triangulator>& tri,
+                                        InputArray imagePoints, const InputErrors& errors, InputArray truePoints)
+{
+    const detail::PointSetProblem prob(tri, imagePoints, errors, truePoints);
+    PointSetUncertainty u = prob.emptyResult(method);
+    if (u.status != STATUS_OK)
+        return u;
+    const detail::FunctionEstimate e = core.estimate(prob, detail::IdentityFunction(3 * prob.numPoints()));
+    u.status = e.status;
+    u.monteCarlo = e.monteCarlo;
+    if (e.status != STATUS_OK)
+        return u;
+    u.mean = e.mean.reshape(1, prob.numPoints()).clone();
+    u.bias = u.mean - prob.reference();
+    u.covariance = e.covariance;
+    return u;
+}
+
+//! g and dg/dy at y (3M values); false where g is undefined there.
+bool evaluateWithJacobian(const detail::VectorFunction& g, const Mat& y, Mat& value, Mat& J)
+{
+    value.create(g.dims(), 1, CV_64F);
+    J.create(g.dims(), (int)y.total(), CV_64F);
+    return g.value(y.ptr<double>(), value.ptr<double>()) && g.jacobian(y.ptr<double>(), J.ptr<double>());
+}
+
 // ---- linearization ------------------------------------------------------------------------------------
 
-class LinearizationPropagatorImpl CV_FINAL : public LinearizationPropagator
+class LinearizationPropagatorImpl CV_FINAL : public LinearizationPropagator, public detail::PropagatorCore
 {
 public:
     int method() const CV_OVERRIDE { return METHOD_LINEARIZATION; }
@@ -141,28 +168,35 @@ public:
     PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
                                         const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
     {
-        const detail::PointSetProblem prob(triangulator, imagePoints, errors, truePoints);
-        PointSetUncertainty u = prob.emptyResult(METHOD_LINEARIZATION);
-        if (u.status != STATUS_OK)
-            return u;
+        return propagatePointsWith(*this, METHOD_LINEARIZATION, triangulator, imagePoints, errors, truePoints);
+    }
+
+    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+    {
+        detail::FunctionEstimate e;
         Mat A, B;
-        const int st = prob.linearize(A, B);
-        if (st != STATUS_OK)
-        {
-            u.status = st;
-            return u;
-        }
-        Mat cov = A * prob.covP() * A.t();
-        Mat meanShift = A * prob.biasP();
+        e.status = prob.linearize(A, B);
+        if (e.status != STATUS_OK)
+            return e;
+        // Eq. (8)-(10) for the stacked points, then eq. (11) through g: first order throughout.
+        Mat covY = A * prob.covP() * A.t();
+        Mat shift = A * prob.biasP();
         if (prob.hasCalibrationError())
         {
-            cov += B * prob.covK() * B.t();
-            meanShift += B * prob.biasK();
+            covY += B * prob.covK() * B.t();
+            shift += B * prob.biasK();
         }
-        u.covariance = 0.5 * (cov + cov.t());
-        u.mean = prob.nominal() + meanShift.reshape(1, prob.numPoints());
-        u.bias = u.mean - prob.reference();
-        return u;
+        const Mat y0 = prob.nominal().reshape(1, 3 * prob.numPoints());
+        Mat g0, J;
+        if (!evaluateWithJacobian(g, y0, g0, J))
+        {
+            e.status = STATUS_INVALID_INPUT;
+            return e;
+        }
+        e.mean = g0 + J * shift;
+        const Mat cov = J * covY * J.t();
+        e.covariance = 0.5 * (cov + cov.t());
+        return e;
     }
 };
 
@@ -193,7 +227,7 @@ void unscentedWeights(const UnscentedPropagator::Params& p, int m, double& lambd
     wc[0] = wm[0] + (1 - p.alpha * p.alpha + p.beta);
 }
 
-class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator
+class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator, public detail::PropagatorCore
 {
 public:
     explicit UnscentedPropagatorImpl(const Params& p) : params_(p) {}
@@ -229,10 +263,12 @@ public:
     PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
                                         const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
     {
-        const detail::PointSetProblem prob(triangulator, imagePoints, errors, truePoints);
-        PointSetUncertainty u = prob.emptyResult(METHOD_UNSCENTED);
-        if (u.status != STATUS_OK)
-            return u;
+        return propagatePointsWith(*this, METHOD_UNSCENTED, triangulator, imagePoints, errors, truePoints);
+    }
+
+    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+    {
+        detail::FunctionEstimate e;
         // The random vector: all image coordinates, and the calibration parameters of non-zero variance.
         const Mat& Lp = prob.sqrtCovP();
         const Mat& Lk = prob.sqrtCovKActive();
@@ -241,11 +277,12 @@ public:
         std::vector<double> wm, wc;
         unscentedWeights(params_, m, lambda, wm, wc);
         const double scale = std::sqrt(m + lambda);
-        const int L = 2 * m + 1, d = 3 * prob.numPoints();
-        Mat Y(L, d, CV_64F);
+        const int L = 2 * m + 1, q = g.dims();
+        Mat G(L, q, CV_64F);
         std::vector<int> st(L, STATUS_OK);
         parallel_for_(Range(0, L), [&](const Range& r) {
             Mat p, kActive;
+            AutoBuffer<double, 48> y(3 * prob.numPoints());
             for (int l = r.start; l < r.end; ++l)
             {
                 p = prob.meanP().clone();
@@ -259,27 +296,28 @@ public:
                     else
                         kActive += sign * scale * Lk.col(j - mp);
                 }
-                st[l] = prob.evaluate(p, kActive, Y.ptr<double>(l));
+                st[l] = prob.evaluate(p, kActive, y.data());
+                if (st[l] == STATUS_OK && !g.value(y.data(), G.ptr<double>(l)))
+                    st[l] = STATUS_INVALID_INPUT;
             }
         });
         for (int l = 0; l < L; ++l)
             if (st[l] != STATUS_OK)
             {
-                u.status = st[l];
-                return u;
+                e.status = st[l];
+                return e;
             }
-        Mat mean = Mat::zeros(1, d, CV_64F), cov = Mat::zeros(d, d, CV_64F);
+        Mat mean = Mat::zeros(1, q, CV_64F), cov = Mat::zeros(q, q, CV_64F);
         for (int l = 0; l < L; ++l)
-            mean += wm[l] * Y.row(l);
+            mean += wm[l] * G.row(l);
         for (int l = 0; l < L; ++l)
         {
-            const Mat e = Y.row(l) - mean;
-            cov += wc[l] * (e.t() * e);
+            const Mat d = G.row(l) - mean;
+            cov += wc[l] * (d.t() * d);
         }
-        u.mean = mean.reshape(1, prob.numPoints());
-        u.bias = u.mean - prob.reference();
-        u.covariance = 0.5 * (cov + cov.t());
-        return u;
+        e.mean = mean.t();
+        e.covariance = 0.5 * (cov + cov.t());
+        return e;
     }
 
 private:
@@ -305,7 +343,7 @@ void checkMonteCarloParams(const MonteCarloPropagator::Params& p)
                                               p.maxSamples));
 }
 
-class MonteCarloPropagatorImpl CV_FINAL : public MonteCarloPropagator
+class MonteCarloPropagatorImpl CV_FINAL : public MonteCarloPropagator, public detail::PropagatorCore
 {
 public:
     explicit MonteCarloPropagatorImpl(const Params& p) : params_(p) {}
@@ -316,13 +354,14 @@ public:
     PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
                                         const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
     {
-        const detail::PointSetProblem prob(triangulator, imagePoints, errors, truePoints);
-        PointSetUncertainty u = prob.emptyResult(METHOD_MONTE_CARLO);
-        if (u.status != STATUS_OK)
-            return u;
-        const int d = 3 * prob.numPoints();
+        return propagatePointsWith(*this, METHOD_MONTE_CARLO, triangulator, imagePoints, errors, truePoints);
+    }
+
+    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+    {
+        detail::FunctionEstimate e;
         detail::MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock);
-        Mat Y;                  // all drawn samples, d columns
+        Mat Y;                  // all drawn samples of g
         std::vector<uchar> ok;  // per sample
         if (params_.tolerance > 0)
         {
@@ -332,22 +371,19 @@ public:
             {
                 Mat Yb;
                 std::vector<uchar> okb;
-                sampler.draw(drawn, params_.batchSize, Yb, okb);
+                sampler.draw(drawn, params_.batchSize, g, Yb, okb);
                 drawn += params_.batchSize;
                 Y.push_back(Yb);
                 ok.insert(ok.end(), okb.begin(), okb.end());
                 batchFigures.push_back(detail::monteCarloFigures(Yb, okb, params_.probability));
-                if (batchFigures.size() >= 2 &&
-                    detail::batchesConverged(batchFigures, params_.tolerance))
+                if (batchFigures.size() >= 2 && detail::batchesConverged(batchFigures, params_.tolerance))
                     break;
             }
         }
         else
-            sampler.draw(0, params_.numSamples, Y, ok);
-        detail::summarizeMonteCarlo(Y, ok, params_.probability, params_.keepSamples, u, d);
-        if (u.status == STATUS_OK)
-            u.bias = u.mean - prob.reference();
-        return u;
+            sampler.draw(0, params_.numSamples, g, Y, ok);
+        detail::summarizeMonteCarlo(Y, ok, params_.probability, params_.keepSamples, e);
+        return e;
     }
 
 private:
@@ -369,6 +405,17 @@ Ptr<MonteCarloPropagator> MonteCarloPropagator::create(const MonteCarloPropagato
     checkMonteCarloParams(params);
     return makePtr<MonteCarloPropagatorImpl>(params);
 }
+
+namespace detail {
+const PropagatorCore& propagatorCore(const ErrorPropagator& propagator)
+{
+    const PropagatorCore* core = dynamic_cast<const PropagatorCore*>(&propagator);
+    if (!core)
+        CV_Error(Error::StsNotImplemented, "propagator must be one of the module's (LinearizationPropagator, "
+                                           "UnscentedPropagator, MonteCarloPropagator)");
+    return *core;
+}
+}  // namespace detail
 
 Ptr<ErrorPropagator> createErrorPropagator(int method)
 {

@@ -299,10 +299,10 @@ MonteCarloSampler::MonteCarloSampler(const PointSetProblem& problem, uint64 seed
     : prob_(problem), seed_(seed), blockSize_(blockSize)
 {}
 
-void MonteCarloSampler::draw(int first, int count, Mat& Y, std::vector<uchar>& ok) const
+void MonteCarloSampler::draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const
 {
     const int d = 3 * prob_.numPoints();
-    Y.create(count, d, CV_64F);
+    Y.create(count, g.dims(), CV_64F);
     ok.assign(count, 0);
     if (count <= 0)
         return;
@@ -311,6 +311,7 @@ void MonteCarloSampler::draw(int first, int count, Mat& Y, std::vector<uchar>& o
     const Mat& Lk = prob_.sqrtCovKActive();
     parallel_for_(Range(firstBlock, lastBlock + 1), [&](const Range& r) {
         Mat xp(Lp.rows, 1, CV_64F), xk(Lk.rows, 1, CV_64F), p, k;
+        AutoBuffer<double, 48> y(d);
         for (int b = r.start; b < r.end; ++b)
         {
             RNG rng(mixSeed(seed_, (uint64)b));
@@ -329,7 +330,7 @@ void MonteCarloSampler::draw(int first, int count, Mat& Y, std::vector<uchar>& o
                 p = prob_.meanP() + Lp * xp;
                 if (xk.rows > 0)
                     k = prob_.meanKActive() + Lk * xk;
-                ok[s - first] = prob_.evaluate(p, k, Y.ptr<double>(s - first)) == STATUS_OK;
+                ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK && g.value(y.data(), Y.ptr<double>(s - first));
             }
         }
     });
@@ -408,8 +409,9 @@ bool batchesConverged(const std::vector<Mat>& batchFigures, double delta)
 }
 
 void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                         PointSetUncertainty& u, int d)
+                         FunctionEstimate& u)
 {
+    const int d = Y.cols;
     MonteCarloStatistics& mc = u.monteCarlo;
     mc.numSamples = Y.rows;
     mc.numFailed = (int)std::count(ok.begin(), ok.end(), 0);
@@ -439,7 +441,7 @@ void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double prob
     }
     C /= (n - 1);
     m4 /= n;
-    u.mean = mean.reshape(1, d / 3).clone();
+    u.mean = mean.t();
     u.covariance = C;
     mc.stderrMean.create(d, 1, CV_64F);
     mc.stderrSigma.create(d, 1, CV_64F);

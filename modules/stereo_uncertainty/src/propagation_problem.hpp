@@ -15,6 +15,51 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
+/** A function g of the stacked estimated points y = (x^1, ..., x^M) (3M values, mm), whose error the
+propagators estimate: the identity for the points themselves, a geometric measurement r for measurements. */
+class VectorFunction
+{
+public:
+    virtual ~VectorFunction() {}
+    //! Number of outputs q.
+    virtual int dims() const = 0;
+    //! g(y) into out (q values); false where g is undefined (the sample or sigma point then fails).
+    virtual bool value(const double* y, double* out) const = 0;
+    //! dg/dy into J (q x 3M row-major); false where undefined.
+    virtual bool jacobian(const double* y, double* J) const = 0;
+};
+
+//! g(y) = y.
+class IdentityFunction CV_FINAL : public VectorFunction
+{
+public:
+    explicit IdentityFunction(int n) : n_(n) {}
+    int dims() const CV_OVERRIDE { return n_; }
+    bool value(const double* y, double* out) const CV_OVERRIDE
+    {
+        std::copy(y, y + n_, out);
+        return true;
+    }
+    bool jacobian(const double*, double* J) const CV_OVERRIDE
+    {
+        std::fill(J, J + n_ * n_, 0.0);
+        for (int i = 0; i < n_; ++i)
+            J[i * n_ + i] = 1.0;
+        return true;
+    }
+
+private:
+    int n_;
+};
+
+//! What a propagator estimates of g(y): the mean (q x 1), covariance (q x q) and Monte Carlo extras.
+struct FunctionEstimate
+{
+    int status = STATUS_OK;
+    Mat mean, covariance;
+    MonteCarloStatistics monteCarlo;
+};
+
 /** M world points seen in N views, with the errors of their stacked image points (2NM) and of the calibration
 (numParams). Random components: all 2NM image coordinates, and the calibration parameters whose variance is
 not zero ("active"). */
@@ -72,8 +117,8 @@ class MonteCarloSampler
 {
 public:
     MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize);
-    //! Samples first .. first+count-1: Y (count x 3M) and ok (count flags), in parallel.
-    void draw(int first, int count, Mat& Y, std::vector<uchar>& ok) const;
+    //! Samples first .. first+count-1 mapped through g: Y (count x q) and ok (count flags), in parallel.
+    void draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const;
 
 private:
     const PointSetProblem& prob_;
@@ -87,10 +132,22 @@ Mat monteCarloFigures(const Mat& Y, const std::vector<uchar>& ok, double probabi
 //! GUM S1 7.9.4: every figure's 2 s / sqrt(h) over the h batches is at most delta.
 bool batchesConverged(const std::vector<Mat>& batchFigures, double delta);
 
-/** Fills u.mean (M x 3), u.covariance, u.monteCarlo from all samples (failed ones counted, not used), in
-sample order. Sets u.status to STATUS_NO_CONVERGENCE when fewer than 2 samples succeeded. */
+/** Fills e.mean (d x 1), e.covariance, e.monteCarlo from all samples (failed ones counted, not used), in
+sample order. Sets e.status to STATUS_NO_CONVERGENCE when fewer than 2 samples succeeded. */
 void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                         PointSetUncertainty& u, int d);
+                         FunctionEstimate& e);
+
+/** The engine behind every propagator of this module: the estimate of g(y) for a stacked point problem.
+Measurements use it through dynamic_cast on the propagator. */
+class PropagatorCore
+{
+public:
+    virtual ~PropagatorCore() {}
+    virtual FunctionEstimate estimate(const PointSetProblem& problem, const VectorFunction& g) const = 0;
+};
+
+//! The PropagatorCore of a propagator of this module; throws StsNotImplemented for a user's own propagator.
+const PropagatorCore& propagatorCore(const ErrorPropagator& propagator);
 
 }  // namespace detail
 }  // namespace stereo_uncertainty

@@ -63,7 +63,9 @@ cv::Mat numericJacobian(F f, const cv::Mat& x, double step = 1e-6)
         xp.at<double>(j) += h;
         xm.at<double>(j) -= h;
         CV_Assert(f(xp, yp) && f(xm, ym));
-        cv::Mat col = (yp - ym) / (2 * h);
+        // Subtract first, then scale: a fused (yp - ym) / (2h) expression leaves eps |y| / h noise where f is flat.
+        cv::Mat col = yp - ym;
+        col /= 2 * h;
         col.copyTo(J.col(j));
     }
     return J;

@@ -147,6 +147,9 @@ main() {
     -DBUILD_ZLIB=OFF -DBUILD_JPEG=OFF -DBUILD_PNG=OFF -DBUILD_TIFF=OFF -DBUILD_WEBP=OFF -DBUILD_OPENEXR=OFF
     -DBUILD_JASPER=OFF -DBUILD_OPENJPEG=OFF -DBUILD_PROTOBUF=OFF -DBUILD_ITT=OFF -DBUILD_IPP_IW=OFF
     -DOPENCV_GENERATE_PKGCONFIG=OFF -DOPENCV_ENABLE_NONFREE=OFF
+    # The build information compiled into core would otherwise hold this clone's path and git describe, so
+    # every commit (or another clone) would recompile core and relink every library.
+    -DBUILD_INFO_SKIP_EXTRA_MODULES=ON
   )
   # A cache configured from another clone follows this one: OpenCV re-registers each module's location on
   # every configure (CACHE INTERNAL), so only our module's objects are rebuilt.

@@ -111,6 +111,78 @@ TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperRig)
     }
 }
 
+//! Points over the paper endoscope's working volume (z 10..40 mm) that both channels see.
+std::vector<Vec3d> endoscopeVolume(const ImageFormationModel& model)
+{
+    std::vector<Vec3d> pts;
+    std::vector<double> p;
+    for (double z = 10; z <= 40; z += 2.5)
+        for (double fx = -0.5; fx <= 0.51; fx += 0.125)
+            for (double fy = -0.5; fy <= 0.51; fy += 0.25)
+            {
+                const Vec3d X(fx * z, fy * z, z);
+                if (projectAll(model, X, p))
+                    pts.push_back(X);
+            }
+    return pts;
+}
+
+TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperEndoscope)
+{
+    // Both costs on the prism model: the ray distance (eq. 6, its default) and the reprojection error
+    // (eq. 4, through ray aiming).
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const std::vector<Vec3d> pts = endoscopeVolume(*endo);
+    ASSERT_GT(pts.size(), 150u);
+    for (int cost : {COST_RAY_DISTANCE, COST_REPROJECTION})
+    {
+        Triangulator::Params params;
+        params.cost = cost;
+        const Ptr<Triangulator> tri = Triangulator::create(endo, Mat(1, 1, CV_64F, Scalar(0.09)), params);
+        double worst = 0;
+        for (const Vec3d& X : pts)
+        {
+            std::vector<double> p;
+            ASSERT_TRUE(projectAll(*endo, X, p));
+            Vec3d x;
+            ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x)) << "cost " << cost << " X " << X;
+            worst = std::max(worst, cv::norm(x - X));
+        }
+        EXPECT_LT(worst, kNoiseFreeTolMm) << "cost " << cost;
+    }
+    EXPECT_EQ((int)COST_RAY_DISTANCE, Triangulator::create(endo)->getCost());
+}
+
+TEST(StereoUncertainty_Triangulator, costsAgreeToFirstOrderOnPaperEndoscope)
+{
+    // sigma_p = 0.3 px (the paper's): the two ML costs differ by a second-order amount, a small fraction of
+    // the point's first-order sigma_z (0.037..0.625 mm over 10..40 mm, prism-model.md); here < 2% of a
+    // lower bound of it, sigma_z(z) >= 0.0370 (z/10)^2 mm.
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    RNG rng(5);
+    const double sigma = 0.3;
+    Triangulator::Params pr, pb;
+    pr.cost = COST_REPROJECTION;
+    pb.cost = COST_RAY_DISTANCE;
+    const Mat cov = Mat(1, 1, CV_64F, Scalar(sigma * sigma));
+    const Ptr<Triangulator> tr = Triangulator::create(endo, cov, pr), tb = Triangulator::create(endo, cov, pb);
+    double worstRatio = 0;
+    for (const Vec3d& X : endoscopeVolume(*endo))
+    {
+        std::vector<double> p;
+        ASSERT_TRUE(projectAll(*endo, X, p));
+        for (double& v : p)
+            v += rng.gaussian(sigma);
+        Vec3d xr, xb;
+        ASSERT_EQ(STATUS_OK, tr->triangulatePoint(p.data(), xr));
+        ASSERT_EQ(STATUS_OK, tb->triangulatePoint(p.data(), xb));
+        const double sigmaZ = 0.0370 * std::pow(X[2] / 10, 2);
+        worstRatio = std::max(worstRatio, cv::norm(xr - xb) / sigmaZ);
+    }
+    std::cout << "largest |x(eq.4) - x(eq.6)| / sigma_z: " << worstRatio << std::endl;
+    EXPECT_LT(worstRatio, 0.02);
+}
+
 TEST(StereoUncertainty_Triangulator, defaultCostIsReprojectionForPinhole)
 {
     EXPECT_EQ((int)COST_REPROJECTION, Triangulator::create(paperRig())->getCost());

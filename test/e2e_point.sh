@@ -1,0 +1,39 @@
+# point: every method on both built-in systems; the JSON holds what the contract says, the methods agree, and a
+# point no view sees is a one-line error.
+source "$(dirname "$0")/lib_e2e.sh"
+
+check_json() {  # FILE: linear, unscented and montecarlo agree on sigma within 3% (2e4 MC samples: s.e. 0.5%)
+  python3 - "$1" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+m = j["methods"]
+for k in ("linear", "unscented", "montecarlo"):
+    for f, n in (("mean", 3), ("bias", 3), ("cov", 9), ("sigma", 3)):
+        assert len(m[k][f]) == n, (k, f)
+mc = m["montecarlo"]
+assert mc["samples"] == 20000 and mc["failed"] == 0, mc
+assert len(mc["stderr_sigma"]) == 3 and len(mc["z_interval"]) == 2
+assert mc["z_interval"][0] < j["point"][2] < mc["z_interval"][1]
+for k in ("linear", "unscented"):
+    for a in range(3):
+        rel = abs(m[k]["sigma"][a] / mc["sigma"][a] - 1)
+        assert rel < 0.03, (k, a, rel)
+print("sigma_z:", [m[k]["sigma"][2] for k in ("linear", "unscented", "montecarlo")])
+PY
+}
+
+"$TOOL" point --point 0,0,2000 --sigma-p 1 --samples 20000 --output "$WORK/rig.json" >/dev/null
+check_json "$WORK/rig.json" && pass "paper-rig point" || fail "paper-rig point"
+"$TOOL" point --calib paper-endoscope --point=-2,1,25 --sigma-p=0.3 --samples=20000 --output "$WORK/endo.json" >/dev/null
+check_json "$WORK/endo.json" && pass "paper-endoscope point" || fail "paper-endoscope point"
+"$TOOL" point --calib "$DATA/paper_rig.yml" --calib-cov --point 100,0,1500 --samples 20000 --method linear,montecarlo --output "$WORK/calib.yml" >/dev/null
+grep -q "calibration_error: 1" "$WORK/calib.yml" && pass "calibration error from the file" || fail "calibration error flag"
+
+expect_error "point behind the cameras" "not seen by view 1 \(behind_view\)" "$TOOL" point --point 0,0,-100 --output "$WORK/out.json"
+expect_error "point outside the images" "outside_image" "$TOOL" point --point 5000,0,1000 --output "$WORK/out.json"
+expect_error "bad method" "--method" "$TOOL" point --point 0,0,2000 --method bogus --output "$WORK/out.json"
+expect_error "bad probability" "--probability" "$TOOL" point --point 0,0,2000 --probability 1.5 --output "$WORK/out.json"
+expect_error "non-positive samples" "--samples" "$TOOL" point --point 0,0,2000 --samples 0 --output "$WORK/out.json"
+expect_error "calib-cov without one" "no covariance" "$TOOL" point --point 0,0,2000 --calib-cov --output "$WORK/out.json"
+expect_error "csv output refused" "structured" "$TOOL" point --point 0,0,2000 --output "$WORK/out.csv"
+finish

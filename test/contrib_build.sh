@@ -174,8 +174,10 @@ main() {
 
   FAIL=0
   step "4b. run opencv_test_stereo_uncertainty"
+  GTEST_JSON="$WORK/gtest_stereo_uncertainty.json"
+  rm -f "$GTEST_JSON"
   if (cd "$REPO" && SU_DATA_DIR="$REPO/samples/data" OPENCV_TEST_DATA_PATH="$REPO/samples/data" \
-        "$BUILD/bin/opencv_test_stereo_uncertainty" --gtest_color=no); then
+        "$BUILD/bin/opencv_test_stereo_uncertainty" --gtest_color=no --gtest_output="json:$GTEST_JSON"); then
     echo "C++ tests: passed"
   else
     echo "C++ tests: FAILED" >&2; FAIL=1
@@ -190,14 +192,48 @@ main() {
     PYPATH="$BUILD/lib/python3"
   fi
   step "5. Python test (PYTHONPATH=$PYPATH)"
+  PY_LOG="$WORK/python_test.log"
+  rm -f "$PY_LOG"
   if (cd "$REPO" && PYTHONPATH="$PYPATH" SU_EXPECT_CV2_UNDER="$BUILD" \
-        "$PYTHON" modules/stereo_uncertainty/misc/python/test/test_stereo_uncertainty.py -v); then
+        "$PYTHON" modules/stereo_uncertainty/misc/python/test/test_stereo_uncertainty.py -v 2>&1 | tee "$PY_LOG"); then
     echo "Python tests: passed"
   else
     echo "Python tests: FAILED" >&2; FAIL=1
   fi
 
+  # One closing line over both suites, from GoogleTest's JSON report (disabled tests are not counted) and
+  # unittest's "Ran N tests" / "OK (skipped=k)" / "FAILED (failures=f, errors=e, ...)".
   step "done"
+  "$PYTHON" - "$GTEST_JSON" "$PY_LOG" <<'PY'
+import json, os, re, sys
+passed = failed = skipped = 0
+if os.path.exists(sys.argv[1]):
+    for suite in json.load(open(sys.argv[1]))["testsuites"]:
+        for test in suite["testsuite"]:
+            if test.get("status") != "RUN":
+                continue
+            if test.get("failures"):
+                failed += 1
+            elif test.get("result") == "SKIPPED":
+                skipped += 1
+            else:
+                passed += 1
+else:
+    failed += 1  # the test program crashed before writing its report
+log = open(sys.argv[2]).read() if os.path.exists(sys.argv[2]) else ""
+ran = re.search(r"^Ran (\d+) tests? in ", log, re.M)
+outcome = re.search(r"^(OK|FAILED)(?: \((.*)\))?$", log, re.M)
+if ran and outcome:
+    counts = {k: int(v) for k, v in re.findall(r"(\w+)=(\d+)", outcome.group(2) or "")}
+    py_failed = counts.get("failures", 0) + counts.get("errors", 0) + counts.get("unexpected_successes", 0)
+    py_skipped = counts.get("skipped", 0) + counts.get("expected_failures", 0)
+    failed += py_failed
+    skipped += py_skipped
+    passed += int(ran.group(1)) - py_failed - py_skipped
+else:
+    failed += 1  # unittest did not report (cv2 or the test module failed to import)
+print("contrib: %d passed, %d failed, %d skipped" % (passed, failed, skipped))
+PY
   return "$FAIL"
 }
 

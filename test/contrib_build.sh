@@ -28,12 +28,13 @@ main() {
   for arg in "$@"; do
     case "$arg" in
       --prepare) PREPARE_ONLY=1 ;;
-      -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+      -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
       *) echo "contrib_build.sh: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
     esac
   done
 
-  case "$WORK" in "$REPO"|"$REPO"/*)
+  WORK=$(realpath -m "$WORK")  # absolute: the steps below run from other directories
+  case "$WORK/" in "$(realpath "$REPO")"/*)
     echo "contrib_build.sh: SU_CONTRIB_WORK ($WORK) must lie outside the repository ($REPO)" >&2; exit 2 ;;
   esac
   mkdir -p "$WORK"

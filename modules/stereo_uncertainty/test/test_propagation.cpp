@@ -361,6 +361,118 @@ TEST(StereoUncertainty_Propagation, calibrationErrorAgreesWithMonteCarloAndCorre
     EXPECT_EQ(0.0, maxAbs(u0.covariance(Rect(3, 0, 3, 3))));
 }
 
+/** dx^/dp and dx^/dk by central differences of the triangulator itself (T as a black box, re-solved for
+each perturbed input from the nominal estimate), and the covariance they give. */
+Mat finiteDifferenceCovariance(const Ptr<Triangulator>& tri, const Mat& p, const InputErrors& errors)
+{
+    const Ptr<ImageFormationModel> model = tri->getModel();
+    const int n2 = (int)p.total(), np = model->numParams();
+    Vec3d x0;
+    CV_Assert(tri->triangulatePoint(p.ptr<double>(), x0) == STATUS_OK);
+    // Steps: 1e-3 px and 1e-6 relative on k. T is solved to ~1e-12 relative, so the rounding part of the
+    // difference quotient is ~1e-12 |x| / h (3e-6 mm/px at 3000 mm, against derivatives of ~1-10 mm/px), and the
+    // truncation part, O(h^2) times the third derivative of T, is smaller still.
+    const double hp = 1e-3;
+    Mat A(3, n2, CV_64F);
+    for (int c = 0; c < n2; ++c)
+    {
+        Mat pp = p.clone(), pm = p.clone();
+        pp.at<double>(c) += hp;
+        pm.at<double>(c) -= hp;
+        Vec3d xp, xm;
+        CV_Assert(tri->triangulatePoint(pp.ptr<double>(), xp, &x0) == STATUS_OK);
+        CV_Assert(tri->triangulatePoint(pm.ptr<double>(), xm, &x0) == STATUS_OK);
+        for (int a = 0; a < 3; ++a)
+            A.at<double>(a, c) = (xp[a] - xm[a]) / (2 * hp);
+    }
+    const Mat covP = errors.imagePointCov.total() == 1 ? Mat::eye(n2, n2, CV_64F) * errors.imagePointCov.at<double>(0)
+                                                        : errors.imagePointCov;
+    Mat cov = A * covP * A.t();
+    if (!errors.paramCov.empty())
+    {
+        Mat k0;
+        model->getParams(k0);
+        Mat B = Mat::zeros(3, np, CV_64F);
+        for (int j = 0; j < np; ++j)
+        {
+            if (errors.paramCov.at<double>(j, j) == 0)
+                continue;
+            const double hk = 1e-6 * std::max(1.0, std::abs(k0.at<double>(j)));
+            Mat kp = k0.clone(), km = k0.clone();
+            kp.at<double>(j) += hk;
+            km.at<double>(j) -= hk;
+            Vec3d xp, xm;
+            const Ptr<Triangulator> tp = Triangulator::create(model->withParams(kp), tri->getImagePointCov(), tri->getParams());
+            const Ptr<Triangulator> tm = Triangulator::create(model->withParams(km), tri->getImagePointCov(), tri->getParams());
+            CV_Assert(tp->triangulatePoint(p.ptr<double>(), xp, &x0) == STATUS_OK);
+            CV_Assert(tm->triangulatePoint(p.ptr<double>(), xm, &x0) == STATUS_OK);
+            for (int a = 0; a < 3; ++a)
+                B.at<double>(a, j) = (xp[a] - xm[a]) / (2 * hk);
+        }
+        cov += B * errors.paramCov * B.t();
+    }
+    return cov;
+}
+
+TEST(StereoUncertainty_LinearizationPropagator, matchesFiniteDifferencesOfTheTriangulator)
+{
+    // The analytic dr/dx, dr/dp, dr/dk of both costs on both models, with calibration error, checked through the
+    // covariance they give against the triangulator differentiated numerically: agreement to 1e-5 relative of
+    // the largest entry (the finite-difference error bound above, with margin).
+    struct Sys { const char* name; Vec3d X; double sigma; };
+    for (const Sys& sys : {Sys{"paper-rig", Vec3d(150, -80, 2200), 1.0}, Sys{"paper-endoscope", Vec3d(-2, 1.5, 22), 0.3}})
+    {
+        const Ptr<ImageFormationModel> model = builtinModel(sys.name);
+        InputErrors errors;
+        errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(sys.sigma * sys.sigma));
+        Mat k;
+        model->getParams(k);
+        Mat sd(k.rows, 1, CV_64F);
+        for (int i = 0; i < k.rows; ++i)
+            sd.at<double>(i) = 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
+        errors.paramCov = Mat::diag(sd.mul(sd));
+        for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+        {
+            Triangulator::Params tp;
+            tp.cost = cost;
+            const Ptr<Triangulator> tri = Triangulator::create(model, errors.imagePointCov, tp);
+            const Mat p = imagePointsOf(*model, sys.X);
+            const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(tri, p, errors);
+            ASSERT_EQ(STATUS_OK, u.status);
+            const Mat expected = finiteDifferenceCovariance(tri, p, errors);
+            EXPECT_LE(maxAbs(Mat(u.covariance) - expected), 1e-5 * maxAbs(expected)) << sys.name << " cost " << cost;
+        }
+    }
+}
+
+TEST(StereoUncertainty_LinearizationPropagator, nonZeroResidualUsesTheFullHessian)
+{
+    // Measured image points that are not consistent (3 px off the epipolar line): the residual at x^ is not
+    // zero, the Gauss-Newton form is no longer exact and the propagator differentiates the gradient. Its
+    // covariance must equal the triangulator differentiated numerically (the exact first-order answer for
+    // these measured points).
+    for (const char* name : {"paper-rig", "paper-endoscope"})
+    {
+        const Ptr<ImageFormationModel> model = builtinModel(name);
+        const bool rig = std::string(name) == "paper-rig";
+        InputErrors errors;
+        errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(rig ? 1.0 : 0.09));
+        for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+        {
+            Triangulator::Params tp;
+            tp.cost = cost;
+            const Ptr<Triangulator> tri = Triangulator::create(model, errors.imagePointCov, tp);
+            Mat p = imagePointsOf(*model, rig ? Vec3d(0, 0, 2000) : Vec3d(0, 0, 25));
+            p.at<double>(1) += 3.0;  // v1: off the epipolar line
+            p.at<double>(3) -= 3.0;
+            const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(tri, p, errors);
+            ASSERT_EQ(STATUS_OK, u.status);
+            const Mat expected = finiteDifferenceCovariance(tri, p, errors);
+            EXPECT_LE(maxAbs(Mat(u.covariance) - expected), 1e-5 * maxAbs(expected)) << name << " cost " << cost;
+        }
+    }
+}
+
 TEST(StereoUncertainty_MonteCarloPropagator, independentOfThreadCountAndReproducible)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

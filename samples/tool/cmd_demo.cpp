@@ -10,33 +10,11 @@
 
 #include "commands.hpp"
 #include "options.hpp"
+#include "working_volume.hpp"
 
 namespace su_tool {
 
 using namespace cv::stereo_uncertainty;
-
-/** The x-range of the field that every view sees at depth z (y = 0, world frame), scanned in steps of z/1000;
-false when no view sees a common point there. */
-static bool commonFieldAtDepth(const ImageFormationModel& model, double z, double& xmin, double& xmax)
-{
-    xmin = std::numeric_limits<double>::infinity();
-    xmax = -xmin;
-    for (double x = -2 * z; x <= 2 * z; x += z / 1000)
-    {
-        bool seen = true;
-        for (int i = 0; i < model.numViews() && seen; ++i)
-        {
-            cv::Vec2d p;
-            seen = model.projectPoint(i, cv::Vec3d(x, 0, z), p) == STATUS_OK && model.isInImage(i, cv::Point2d(p[0], p[1]));
-        }
-        if (seen)
-        {
-            xmin = std::min(xmin, x);
-            xmax = std::max(xmax, x);
-        }
-    }
-    return xmin <= xmax;
-}
 
 int cmdDemo(int argc, char** argv)
 {
@@ -72,7 +50,7 @@ int cmdDemo(int argc, char** argv)
         for (double edge : {0.0, 0.8})
         {
             double xmin, xmax;
-            if (!commonFieldAtDepth(model, z, xmin, xmax))
+            if (!commonFieldAtDepth(model, z, 0.0, xmin, xmax))
             {
                 std::cout << cv::format("z = %-24g no point at this depth is seen by every view\n", z);
                 break;

@@ -40,13 +40,15 @@ double probabilityOption(const Options& opts)
     return p;
 }
 
-InputErrors inputErrors(const Options& opts, const Calibration& calib)
+InputErrors inputErrors(const Options& opts, const Calibration& calib, double sigmaP)
 {
     const int n = calib.model->numViews();
     InputErrors e;
     if (opts.has("sigma-p") && opts.has("image-cov"))
         throw UsageError("--sigma-p and --image-cov: give one of them");
-    if (opts.has("sigma-p"))
+    if (sigmaP > 0)
+        e.imagePointCov = cv::Mat(1, 1, CV_64F, cv::Scalar(sigmaP * sigmaP));
+    else if (opts.has("sigma-p"))
     {
         const double s = opts.number("sigma-p");
         if (!(s > 0))

@@ -18,8 +18,10 @@ namespace su_tool {
 //! The option specs: sigma-p, image-cov, calib-cov, samples, seed, alpha, beta, kappa, probability.
 std::vector<OptionSpec> errorOptionSpecs();
 
-//! The image and calibration errors the options describe (--calib-cov without a value: the calibration's own).
-cv::stereo_uncertainty::InputErrors inputErrors(const Options& opts, const cv::stereo_uncertainty::Calibration& calib);
+/** The image and calibration errors the options describe (--calib-cov without a value: the calibration's own).
+With sigmaP > 0 that sigma_p (px) is used instead of --sigma-p / --image-cov (a sweep's grid axis). */
+cv::stereo_uncertainty::InputErrors inputErrors(const Options& opts, const cv::stereo_uncertainty::Calibration& calib,
+                                                double sigmaP = 0);
 
 //! A propagator of a method name ("linear", "unscented", "montecarlo") with the options' parameters.
 cv::Ptr<cv::stereo_uncertainty::ErrorPropagator> makePropagator(const std::string& method, const Options& opts);

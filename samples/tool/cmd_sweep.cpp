@@ -1,0 +1,174 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// `sweep`: the chosen methods over a grid of the working volume, one output row per grid cell. The design
+// study of the paper's Fig. 5-6 (points) at any resolution, on any calibration.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <unistd.h>
+
+#include "commands.hpp"
+#include "errors_options.hpp"
+#include "table_io.hpp"
+#include "working_volume.hpp"
+
+namespace su_tool {
+
+using namespace cv::stereo_uncertainty;
+
+namespace {
+
+struct PointCell
+{
+    cv::Vec3d X;
+    double sigmaP;
+};
+
+//! Column names of one method's results for points.
+std::vector<std::string> pointColumns(const std::string& m)
+{
+    std::vector<std::string> c;
+    for (const char* f : {"bias_x", "bias_y", "bias_z", "sigma_x", "sigma_y", "sigma_z", "cxx", "cxy", "cxz", "cyy",
+                          "cyz", "czz"})
+        c.push_back(m + "_" + f);
+    if (m == "montecarlo")
+        for (const char* f : {"stderr_sigma_x", "stderr_sigma_y", "stderr_sigma_z", "lower_x", "lower_y", "lower_z",
+                              "upper_x", "upper_y", "upper_z", "ks", "failed"})
+            c.push_back(m + "_" + f);
+    return c;
+}
+
+void appendPointResult(const PointUncertainty& u, bool mc, std::vector<double>& row)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const bool ok = u.status == STATUS_OK;
+    const cv::Vec3d s = u.sigma();
+    for (int a = 0; a < 3; ++a)
+        row.push_back(ok ? u.bias[a] : nan);
+    for (int a = 0; a < 3; ++a)
+        row.push_back(ok ? s[a] : nan);
+    for (int k : {0, 1, 2, 4, 5, 8})
+        row.push_back(ok ? u.covariance.val[k] : nan);
+    if (!mc)
+        return;
+    const MonteCarloStatistics& st = u.monteCarlo;
+    for (const cv::Mat* m : {&st.stderrSigma, &st.lower, &st.upper})
+        for (int a = 0; a < 3; ++a)
+            row.push_back(ok ? m->at<double>(a) : nan);
+    row.push_back(ok ? st.ksStatistic : nan);
+    row.push_back(st.numFailed);
+}
+
+}  // namespace
+
+int cmdSweep(int argc, char** argv)
+{
+    std::vector<OptionSpec> specs = {
+        {"calib", "C", "paper-rig", false, kCalibHelp},
+        {"grid", "KIND", "points", false, "points: a grid of world points (z, x or x-frac, y, sigma-p)"},
+        {"z", "RANGE", "", true, "depths, mm: start:stop:step or a list a,b,c"},
+        {"x", "LIST", "", false, "x positions, mm (world frame); default: --x-frac"},
+        {"x-frac", "LIST", "0", false,
+         "x as a fraction of the half-width of the field all views see at each depth, from its centre (0 = centre, "
+         "0.8 = near the edge)"},
+        {"y", "LIST", "0", false, "y positions, mm"},
+        {"method", "M", "linear,unscented", false, "linear, unscented, montecarlo, a comma-separated list, or all"},
+        {"output", "OUT", "", true, "one row per grid cell: .csv, .yml, .json or .xml"}};
+    for (const OptionSpec& s : errorOptionSpecs())
+    {
+        OptionSpec t = s;
+        if (t.key == "sigma-p")
+            t = {"sigma-p", "LIST", "", false, "image point errors sigma_p, px (a list: one grid axis)"};
+        specs.push_back(t);
+    }
+    Options opts("sweep", "Evaluates the chosen methods over a grid of the working volume and writes one row per grid "
+                          "cell: the inputs, then per method the bias, sigma and covariance per axis (Monte Carlo adds "
+                          "standard errors, percentile bounds and the KS statistic).",
+                 specs);
+    if (!opts.parse(argc, argv, 2))
+        return 0;
+    const std::string out = opts.str("output");
+    outputFormat(out);
+    if (opts.str("grid") != "points")
+        throw UsageError("--grid: '" + opts.str("grid") + "' is not one of points");
+    const std::vector<std::string> methods = methodList(opts, {"linear", "unscented", "montecarlo", "all"});
+    const std::vector<double> zs = parseRangeOrList(opts.str("z"), "--z"), ys = parseRangeOrList(opts.str("y"), "--y");
+    const bool absoluteX = opts.has("x") && !opts.str("x").empty();
+    const std::vector<double> xs = parseRangeOrList(absoluteX ? opts.str("x") : opts.str("x-frac"), absoluteX ? "--x" : "--x-frac");
+    const Calibration calib = loadCalibration(opts.str("calib"));
+    std::vector<double> sigmas;
+    if (opts.has("sigma-p"))
+    {
+        sigmas = parseRangeOrList(opts.str("sigma-p"), "--sigma-p");
+        for (double s : sigmas)
+            if (!(s > 0))
+                throw UsageError("--sigma-p: every value must be positive");
+    }
+    std::vector<cv::Ptr<ErrorPropagator>> props;
+    for (const std::string& m : methods)
+        props.push_back(makePropagator(m, opts));
+
+    std::vector<PointCell> cells;
+    for (double z : zs)
+        for (double y : ys)
+        {
+            double xmin = 0, xmax = 0;
+            const bool field = absoluteX || commonFieldAtDepth(*calib.model, z, y, xmin, xmax);
+            for (double x : xs)
+            {
+                const double X = absoluteX ? x : (field ? 0.5 * (xmin + xmax) + x * 0.5 * (xmax - xmin)
+                                                        : std::numeric_limits<double>::quiet_NaN());
+                if (sigmas.empty())
+                    cells.push_back({cv::Vec3d(X, y, z), 0.0});
+                for (double s : sigmas)
+                    cells.push_back({cv::Vec3d(X, y, z), s});
+            }
+        }
+
+    std::vector<std::string> columns = {"x", "y", "z", "sigma_p"};
+    for (const std::string& m : methods)
+        for (const std::string& c : pointColumns(m))
+            columns.push_back(c);
+    std::vector<std::vector<double>> rows;
+    std::vector<std::string> status;
+    const bool tty = isatty(2);
+    for (size_t i = 0; i < cells.size(); ++i)
+    {
+        if (tty)
+            std::cerr << "\rsweep: cell " << i + 1 << "/" << cells.size() << std::flush;
+        const PointCell& c = cells[i];
+        const InputErrors errors = inputErrors(opts, calib, c.sigmaP);
+        std::vector<double> row = {c.X[0], c.X[1], c.X[2], c.sigmaP > 0 ? c.sigmaP : std::sqrt(errors.imagePointCov.at<double>(0, 0))};
+        int st = std::isfinite(c.X[0]) ? STATUS_OK : STATUS_OUTSIDE_IMAGE;
+        cv::Mat p(1, 2 * calib.model->numViews(), CV_64F);
+        for (int v = 0; v < calib.model->numViews() && st == STATUS_OK; ++v)
+        {
+            cv::Vec2d q;
+            st = calib.model->projectPoint(v, c.X, q);
+            if (st == STATUS_OK && !calib.model->isInImage(v, cv::Point2d(q[0], q[1])))
+                st = STATUS_OUTSIDE_IMAGE;
+            p.at<double>(2 * v) = q[0];
+            p.at<double>(2 * v + 1) = q[1];
+        }
+        const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, errors.imagePointCov);
+        for (size_t m = 0; m < methods.size(); ++m)
+        {
+            PointUncertainty u;
+            u.status = st;
+            if (st == STATUS_OK)
+                u = props[m]->propagatePoint(tri, p, errors, c.X);
+            if (st == STATUS_OK && u.status != STATUS_OK)
+                st = u.status;
+            appendPointResult(u, methods[m] == "montecarlo", row);
+        }
+        rows.push_back(row);
+        status.push_back(statusName(st));
+    }
+    if (tty)
+        std::cerr << "\r\033[K" << std::flush;
+    writeTable(out, "cells", columns, rows, status);
+    return 0;
+}
+
+}  // namespace su_tool

@@ -6,6 +6,7 @@
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "opencv2/stereo_uncertainty/triangulation.hpp"
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "opencv2/stereo_uncertainty/measurements.hpp"
 #include "opencv2/stereo_uncertainty/io.hpp"
 
 /**
@@ -43,6 +44,7 @@ model).
     @defgroup stereo_uncertainty_models Image formation models
     @defgroup stereo_uncertainty_triangulation Triangulation
     @defgroup stereo_uncertainty_propagation Error propagation: linearization, unscented transform, Monte Carlo
+    @defgroup stereo_uncertainty_measurements Geometric measurements and their confidence intervals
     @defgroup stereo_uncertainty_io Calibration files
 @}
 */

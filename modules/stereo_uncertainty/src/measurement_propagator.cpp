@@ -1,0 +1,390 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The error of a measurement r of M points: r's moments through a propagator (eq. (11), eq. (14), Monte Carlo),
+// the paper's interval analysis over the points' confidence region, and the exact range over the ellipsoid.
+// Every method runs on the stacked problem of the M points (detail::PointSetProblem) through the propagators'
+// common engine (detail::PropagatorCore), with r as the function g of the stacked points.
+#include "precomp.hpp"
+#include "array_utils.hpp"
+#include "measurement_range.hpp"
+#include "propagation_problem.hpp"
+
+#include <atomic>
+
+#include <Eigen/Eigenvalues>
+
+namespace cv {
+namespace stereo_uncertainty {
+
+namespace {
+
+/** g(y) = r(y) (q = 1), or g(y) = (y, r(y)) (q = 3M + 1) when the points' own moments are needed too: one
+propagation then gives both. Remembers whether r failed, to tell a degenerate measurement from other failures. */
+class MeasurementFunction CV_FINAL : public detail::VectorFunction
+{
+public:
+    MeasurementFunction(const Measurement& m, int M, bool withPoints) : m_(m), M_(M), withPoints_(withPoints) {}
+    int dims() const CV_OVERRIDE { return withPoints_ ? 3 * M_ + 1 : 1; }
+    bool value(const double* y, double* out) const CV_OVERRIDE
+    {
+        double r;
+        if (m_.value(y, M_, r) != MEASUREMENT_OK || !std::isfinite(r))
+        {
+            failed_ = true;
+            return false;
+        }
+        if (withPoints_)
+            std::copy(y, y + 3 * M_, out);
+        out[dims() - 1] = r;
+        return true;
+    }
+    bool jacobian(const double* y, double* J) const CV_OVERRIDE
+    {
+        const int n = 3 * M_, q = dims();
+        std::fill(J, J + q * n, 0.0);
+        if (withPoints_)
+            for (int i = 0; i < n; ++i)
+                J[i * n + i] = 1.0;
+        if (m_.gradient(y, M_, J + (q - 1) * n) != MEASUREMENT_OK)
+        {
+            failed_ = true;
+            return false;
+        }
+        return true;
+    }
+    bool failed() const { return failed_; }
+
+private:
+    const Measurement& m_;
+    int M_;
+    bool withPoints_;
+    mutable std::atomic<bool> failed_{false};
+};
+
+// ---- Monte Carlo extras from the sorted samples ----------------------------------------------------------
+
+//! Quantile q of sorted values, linear interpolation between order statistics (Hyndman-Fan type 7, as the
+//! percentile intervals of MonteCarloPropagator).
+double quantileSorted(const std::vector<double>& v, double q)
+{
+    q = std::min(1.0, std::max(0.0, q));
+    const double h = (v.size() - 1) * q;
+    const size_t lo = (size_t)std::floor(h);
+    const size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (h - lo) * (v[hi] - v[lo]);
+}
+
+//! Standard error of the q-quantile from order statistics: half the distance between the quantiles at
+//! q -+ sqrt(q (1-q) / n), which bracket it with about 68% probability (the binomial distribution of the rank).
+double quantileStdErr(const std::vector<double>& v, double q)
+{
+    const double s = std::sqrt(q * (1 - q) / (double)v.size());
+    return 0.5 * (quantileSorted(v, q + s) - quantileSorted(v, q - s));
+}
+
+void monteCarloExtras(const std::vector<double>& v, double P, int bins, MeasurementUncertainty& u)
+{
+    const int n = (int)v.size();
+    // GUM S1 7.7.2: q = int(P n + 1/2) samples apart; the shortest of [y_(i), y_(i+q)].
+    int q = (int)std::floor(P * n + 0.5);
+    q = std::min(std::max(q, 1), n - 1);
+    int best = 0;
+    for (int i = 1; i + q < n; ++i)
+        if (v[i + q] - v[i] < v[best + q] - v[best])
+            best = i;
+    u.shortestInterval = Interval(v[best], v[best + q], P);
+    u.stderrShortestLower = quantileStdErr(v, best / (n - 1.0));
+    u.stderrShortestUpper = quantileStdErr(v, (best + q) / (n - 1.0));
+
+    // Skewness g = m3 / m2^1.5 and its delta-method standard error: with d = x - mean, the influence function
+    // of g is (d^3 - m3 - 3 m2 d) / m2^1.5 - 1.5 m3 / m2^2.5 (d^2 - m2), and Var(g) = E[IF^2] / n.
+    double mean = 0;
+    for (double x : v)
+        mean += x;
+    mean /= n;
+    double m2 = 0, m3 = 0;
+    for (double x : v)
+    {
+        const double d = x - mean;
+        m2 += d * d;
+        m3 += d * d * d;
+    }
+    m2 /= n;
+    m3 /= n;
+    if (m2 > 0)
+    {
+        u.skewness = m3 / std::pow(m2, 1.5);
+        double sif = 0;
+        for (double x : v)
+        {
+            const double d = x - mean;
+            const double inf = (d * d * d - m3 - 3 * m2 * d) / std::pow(m2, 1.5) - 1.5 * m3 / std::pow(m2, 2.5) * (d * d - m2);
+            sif += inf * inf;
+        }
+        u.stderrSkewness = std::sqrt(sif / n / n);
+    }
+
+    // Histogram over [min, max].
+    const double lo = v.front(), width = std::max(v.back() - v.front(), std::numeric_limits<double>::min());
+    u.histogramCounts = Mat::zeros(1, bins, CV_32S);
+    u.histogramEdges.create(1, bins + 1, CV_64F);
+    for (int b = 0; b <= bins; ++b)
+        u.histogramEdges.at<double>(b) = lo + width * b / bins;
+    u.histogramEdges.at<double>(bins) = v.back();
+    for (double x : v)
+        ++u.histogramCounts.at<int>(std::min(bins - 1, (int)((x - lo) / width * bins)));
+}
+
+void checkParams(const MeasurementPropagator::Params& p)
+{
+    if (!(p.probability > 0 && p.probability < 1))
+        CV_Error(Error::StsOutOfRange, format("params.probability must be in (0, 1), got %g", p.probability));
+    if (p.analysis != ANALYSIS_MOMENTS && p.analysis != ANALYSIS_INTERVAL && p.analysis != ANALYSIS_ELLIPSOID)
+        CV_Error(Error::StsOutOfRange,
+                 format("params.analysis must be ANALYSIS_MOMENTS, ANALYSIS_INTERVAL or ANALYSIS_ELLIPSOID, got %d", p.analysis));
+    if (p.region != REGION_CIRCUMSCRIBED_BOX && p.region != REGION_PROBABILITY_BOX && p.region != REGION_MARGINAL_BOX)
+        CV_Error(Error::StsOutOfRange, format("params.region must be REGION_CIRCUMSCRIBED_BOX, REGION_PROBABILITY_BOX or "
+                                              "REGION_MARGINAL_BOX, got %d", p.region));
+    if (p.decorrelation != DECORRELATION_SYMMETRIC && p.decorrelation != DECORRELATION_PRINCIPAL_AXES)
+        CV_Error(Error::StsOutOfRange, format("params.decorrelation must be DECORRELATION_SYMMETRIC or "
+                                              "DECORRELATION_PRINCIPAL_AXES, got %d", p.decorrelation));
+    if (p.degreesOfFreedom < 0)
+        CV_Error(Error::StsOutOfRange, format("params.degreesOfFreedom must be >= 0 (0: the rank), got %d", p.degreesOfFreedom));
+    if (p.histogramBins < 1)
+        CV_Error(Error::StsOutOfRange, format("params.histogramBins must be >= 1, got %d", p.histogramBins));
+}
+
+String pointCountText(const Measurement& m)
+{
+    return m.acceptsNumPoints(m.numPoints() + 1) ? format("%d or more", m.numPoints()) : format("%d", m.numPoints());
+}
+
+class MeasurementPropagatorImpl CV_FINAL : public MeasurementPropagator
+{
+public:
+    MeasurementPropagatorImpl(const Ptr<ErrorPropagator>& propagator, const Params& params)
+        : propagator_(propagator), params_(params)
+    {
+        // Monte Carlo: our probability for the percentile interval, and the samples for the shortest interval
+        // and the histogram; the other parameters (numSamples, seed, adaptive mode) are the caller's.
+        const Ptr<MonteCarloPropagator> mc = propagator.dynamicCast<MonteCarloPropagator>();
+        if (mc)
+        {
+            MonteCarloPropagator::Params mp = mc->getParams();
+            mp.probability = params.probability;
+            mp.keepSamples = params.analysis == ANALYSIS_MOMENTS;
+            work_ = MonteCarloPropagator::create(mp);
+        }
+        else
+            work_ = propagator;
+        core_ = &detail::propagatorCore(*work_);  // throws for a propagator that is not one of the module's
+    }
+
+    Params getParams() const CV_OVERRIDE { return params_; }
+    Ptr<ErrorPropagator> getPropagator() const CV_OVERRIDE { return propagator_; }
+    String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.MeasurementPropagator"; }
+
+    MeasurementUncertainty estimate(const Ptr<Triangulator>& tri, const Ptr<Measurement>& meas, InputArray imagePoints,
+                                    const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    {
+        if (!tri)
+            CV_Error(Error::StsNullPtr, "triangulator must not be null");
+        if (!meas)
+            CV_Error(Error::StsNullPtr, "measurement must not be null");
+        const int N = tri->getModel()->numViews();
+        const Mat P = detail::toPointMatrix(imagePoints, 2 * N, "imagePoints");
+        const int M = P.rows;
+        if (!meas->acceptsNumPoints(M))
+            CV_Error(Error::StsBadSize, format("imagePoints: the %s measurement takes %s points (one per row), got %d",
+                                               meas->kind().c_str(), pointCountText(*meas).c_str(), M));
+        Mat X;
+        if (!truePoints.empty())
+        {
+            X = detail::toPointMatrix(truePoints, 3, "truePoints");
+            if (X.rows != M)
+                CV_Error(Error::StsBadSize, format("truePoints must have one row per row of imagePoints (%d), got %d", M, X.rows));
+            const String why = meas->degeneracy(X.ptr<double>(), M);
+            if (!why.empty())
+                CV_Error(Error::StsBadArg, "truePoints: " + why);
+        }
+        const detail::PointSetProblem prob(tri, P, errors, X);
+        MeasurementUncertainty u;
+        u.method = work_->method();
+        u.analysis = params_.analysis;
+        u.status = prob.emptyResult(u.method).status;
+        if (u.status != STATUS_OK)
+            return u;
+        const Mat& ref = prob.reference();
+        if (X.empty())
+        {
+            const String why = meas->degeneracy(ref.ptr<double>(), M);
+            if (!why.empty())
+                CV_Error(Error::StsBadArg, "truePoints (the triangulated imagePoints): " + why);
+        }
+        meas->value(ref.ptr<double>(), M, u.trueValue);
+        if (params_.analysis == ANALYSIS_MOMENTS)
+            moments(prob, *meas, u);
+        else
+            region(prob, *meas, u);
+        return u;
+    }
+
+private:
+    //! The estimate of g, with a failing r reported as MEASUREMENT_DEGENERATE.
+    detail::FunctionEstimate run(const detail::PointSetProblem& prob, const MeasurementFunction& g,
+                                 MeasurementUncertainty& u) const
+    {
+        detail::FunctionEstimate e = core_->estimate(prob, g);
+        u.numSamples = e.monteCarlo.numSamples;
+        u.numFailed = e.monteCarlo.numFailed;
+        u.status = e.status;
+        if (e.status == STATUS_INVALID_INPUT && g.failed() && u.method != METHOD_MONTE_CARLO)
+            u.status = MEASUREMENT_DEGENERATE;
+        return e;
+    }
+
+    void setMoments(const detail::FunctionEstimate& e, int index, MeasurementUncertainty& u) const
+    {
+        u.mean = e.mean.at<double>(index);
+        u.sigma = std::sqrt(std::max(0.0, e.covariance.at<double>(index, index)));
+        u.bias = u.mean - u.trueValue;
+    }
+
+    void moments(const detail::PointSetProblem& prob, const Measurement& meas, MeasurementUncertainty& u) const
+    {
+        const double P = params_.probability;
+        const MeasurementFunction g(meas, prob.numPoints(), false);
+        const detail::FunctionEstimate e = run(prob, g, u);
+        if (u.status != STATUS_OK)
+            return;
+        setMoments(e, 0, u);
+        if (u.method != METHOD_MONTE_CARLO)
+        {
+            const double z = normalQuantile(0.5 * (1 + P));
+            u.interval = Interval(u.mean - z * u.sigma, u.mean + z * u.sigma, P);
+            return;
+        }
+        const MonteCarloStatistics& mc = e.monteCarlo;
+        u.interval = Interval(mc.lower.at<double>(0), mc.upper.at<double>(0), P);
+        u.stderrMean = mc.stderrMean.at<double>(0);
+        u.stderrSigma = mc.stderrSigma.at<double>(0);
+        u.stderrLower = mc.stderrLower.at<double>(0);
+        u.stderrUpper = mc.stderrUpper.at<double>(0);
+        std::vector<double> v(mc.samples.begin<double>(), mc.samples.end<double>());
+        std::sort(v.begin(), v.end());
+        monteCarloExtras(v, P, params_.histogramBins, u);
+        if (params_.keepSamples)
+            u.samples = mc.samples;
+    }
+
+    void region(const detail::PointSetProblem& prob, const Measurement& meas, MeasurementUncertainty& u) const
+    {
+        const double P = params_.probability;
+        const int M = prob.numPoints(), n = 3 * M;
+        const MeasurementFunction g(meas, M, true);
+        const detail::FunctionEstimate e = run(prob, g, u);
+        if (u.status != STATUS_OK)
+            return;
+        setMoments(e, n, u);
+        const Mat mean = e.mean.rowRange(0, n).clone(), cov = e.covariance(Rect(0, 0, n, n)).clone();
+        u.points.method = u.method;
+        u.points.status = STATUS_OK;
+        u.points.mean = mean.reshape(1, M).clone();
+        u.points.bias = u.points.mean - prob.reference();
+        u.points.covariance = cov;
+
+        // Decorrelation (Jiang et al. 2016): Sigma_y = V diag(lambda) V^T, z = V^T (y - m) uncorrelated.
+        Eigen::MatrixXd S(n, n);
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                S(i, j) = 0.5 * (cov.at<double>(i, j) + cov.at<double>(j, i));
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+        const Eigen::VectorXd lambda = es.eigenvalues();
+        const double lmax = std::max(0.0, lambda.maxCoeff());
+        std::vector<int> kept;  // the random directions: lambda_j above rounding
+        for (int j = 0; j < n; ++j)
+            if (lambda(j) > 1e-12 * lmax && lambda(j) > 0)
+                kept.push_back(j);
+        const int rank = (int)kept.size();
+        const int d = params_.degreesOfFreedom > 0 ? params_.degreesOfFreedom : std::max(1, rank);
+        u.regionDof = d;
+        const Eigen::Map<const Eigen::VectorXd> m(mean.ptr<double>(), n);
+
+        Eigen::MatrixXd W(n, rank);  // y = m + W w with w uncorrelated, of unit variances
+        for (int a = 0; a < rank; ++a)
+            W.col(a) = es.eigenvectors().col(kept[a]) * std::sqrt(lambda(kept[a]));
+
+        if (params_.analysis == ANALYSIS_ELLIPSOID)
+        {
+            const double c = chiSquaredQuantile(P, d);  // the ellipsoid: |w|^2 <= c
+            u.regionQuantile = c;
+            double lo = 0, hi = 0;
+            u.status = detail::measurementRangeOverBall(meas, M, m, W, std::sqrt(c), lo, hi);
+            if (u.status == MEASUREMENT_OK)
+                u.interval = Interval(lo, hi, P);
+            return;
+        }
+
+        double c = 0;  // the box: |z_j| <= sqrt(c) for decorrelated z of unit variances
+        if (params_.region == REGION_CIRCUMSCRIBED_BOX)
+            c = chiSquaredQuantile(P, d);
+        else if (params_.region == REGION_PROBABILITY_BOX)
+            c = std::pow(normalQuantile(0.5 * (1 + std::pow(P, 1.0 / d))), 2);
+        else
+            c = std::pow(normalQuantile(0.5 * (1 + P)), 2);
+        u.regionQuantile = c;
+        // y = m + T z: T = W (principal axes) or T = W V_r^T = Sigma_y^(1/2) (the symmetric square root).
+        Eigen::MatrixXd T = W;
+        if (params_.decorrelation == DECORRELATION_SYMMETRIC)
+        {
+            Eigen::MatrixXd Vr(n, rank);
+            for (int a = 0; a < rank; ++a)
+                Vr.col(a) = es.eigenvectors().col(kept[a]);
+            T = W * Vr.transpose();
+        }
+        std::vector<ia::AffineForm> coords(n);
+        for (int i = 0; i < n; ++i)
+        {
+            coords[i].center = m(i);
+            coords[i].coeffs.resize(T.cols());
+            for (int a = 0; a < (int)T.cols(); ++a)
+                coords[i].coeffs[a] = T(i, a) * std::sqrt(c);
+        }
+        ia::Interval r;
+        const int st = meas.intervalValue(coords.data(), M, r);
+        u.status = st;
+        if (st == MEASUREMENT_OK || st == MEASUREMENT_UNBOUNDED)
+            u.interval = Interval(r.lo, r.hi, P);
+    }
+
+    Ptr<ErrorPropagator> propagator_, work_;
+    const detail::PropagatorCore* core_ = 0;
+    Params params_;
+};
+
+}  // namespace
+
+Ptr<MeasurementPropagator> MeasurementPropagator::create(const Ptr<ErrorPropagator>& propagator, const Params& params)
+{
+    if (!propagator)
+        CV_Error(Error::StsNullPtr, "propagator must not be null");
+    checkParams(params);
+    return makePtr<MeasurementPropagatorImpl>(propagator, params);
+}
+
+MeasurementUncertainty estimateMeasurementUncertainty(const Ptr<ErrorPropagator>& propagator,
+                                                      const Ptr<Triangulator>& triangulator,
+                                                      const Ptr<Measurement>& measurement, InputArray imagePoints,
+                                                      const InputErrors& errors, InputArray truePoints,
+                                                      double probability, int analysis)
+{
+    MeasurementPropagator::Params p;
+    p.probability = probability;
+    p.analysis = analysis;
+    return MeasurementPropagator::create(propagator, p)->estimate(triangulator, measurement, imagePoints, errors,
+                                                                  truePoints);
+}
+
+}  // namespace stereo_uncertainty
+}  // namespace cv

@@ -4,6 +4,7 @@
 // `point`: the predicted error of one triangulated point (section 2 of the paper, for points). The true
 // point is projected into every view; each method then estimates the bias and covariance of x^.
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "errors_options.hpp"
@@ -40,7 +41,9 @@ int cmdPoint(int argc, char** argv)
         {"calib", "C", "paper-rig", false, kCalibHelp},
         {"point", "X,Y,Z", "", true, "the true world point, mm (world frame)"},
         {"method", "M", "all", false, "linear, unscented, montecarlo, a comma-separated list, or all"},
-        {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"}};
+        {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"},
+        {"samples-output", "FILE.csv", "", false,
+         "also write the Monte Carlo estimates x,y,z and their squared Mahalanobis distances d2 (for histograms)"}};
     for (const OptionSpec& s : errorOptionSpecs())
         specs.push_back(s);
     Options opts("point",
@@ -63,7 +66,7 @@ int cmdPoint(int argc, char** argv)
     std::vector<std::pair<std::string, PointUncertainty>> results;
     for (const std::string& m : methods)
     {
-        const cv::Ptr<ErrorPropagator> prop = makePropagator(m, opts);
+        const cv::Ptr<ErrorPropagator> prop = makePropagator(m, opts, opts.has("samples-output"));
         PointUncertainty u;
         withProgress(m, [&] { u = prop->propagatePoint(tri, p, errors, X); });
         if (u.status != STATUS_OK)
@@ -114,6 +117,28 @@ int cmdPoint(int argc, char** argv)
         }
         fs << "}";
         fs.release();
+    }
+    if (opts.has("samples-output"))
+    {
+        const std::string so = opts.str("samples-output");
+        if (outputFormat(so) != "csv")
+            throw UsageError("--samples-output: " + so + " must be a .csv file");
+        const PointUncertainty* mc = 0;
+        for (const auto& r : results)
+            if (r.second.method == METHOD_MONTE_CARLO)
+                mc = &r.second;
+        if (!mc)
+            throw UsageError("--samples-output: needs the montecarlo method");
+        const cv::Mat& Y = mc->monteCarlo.samples;
+        const cv::Mat& d2 = mc->monteCarlo.mahalanobis;
+        std::vector<std::vector<double>> rows(Y.rows, std::vector<double>(4));
+        for (int i = 0; i < Y.rows; ++i)
+        {
+            for (int a = 0; a < 3; ++a)
+                rows[i][a] = Y.at<double>(i, a);
+            rows[i][3] = d2.empty() ? std::numeric_limits<double>::quiet_NaN() : d2.at<double>(i);
+        }
+        writeTable(so, "samples", {"x", "y", "z", "d2"}, rows, std::vector<std::string>(Y.rows, "ok"));
     }
     file.commit();
 

@@ -75,7 +75,7 @@ InputErrors inputErrors(const Options& opts, const Calibration& calib, double si
     return e;
 }
 
-cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options& opts)
+cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options& opts, bool keepSamples)
 {
     if (method == "linear")
         return LinearizationPropagator::create();
@@ -99,6 +99,7 @@ cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options
             throw UsageError("--seed: must be between 0 and 2^31-1, got " + opts.str("seed"));
         p.seed = (int)seed;
         p.probability = probabilityOption(opts);
+        p.keepSamples = keepSamples;
         return MonteCarloPropagator::create(p);
     }
     throw UsageError("unknown method '" + method + "'");

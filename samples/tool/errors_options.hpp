@@ -23,8 +23,10 @@ With sigmaP > 0 that sigma_p (px) is used instead of --sigma-p / --image-cov (a 
 cv::stereo_uncertainty::InputErrors inputErrors(const Options& opts, const cv::stereo_uncertainty::Calibration& calib,
                                                 double sigmaP = 0);
 
-//! A propagator of a method name ("linear", "unscented", "montecarlo") with the options' parameters.
-cv::Ptr<cv::stereo_uncertainty::ErrorPropagator> makePropagator(const std::string& method, const Options& opts);
+/** A propagator of a method name ("linear", "unscented", "montecarlo") with the options' parameters; a Monte
+Carlo propagator keeps its samples when keepSamples. */
+cv::Ptr<cv::stereo_uncertainty::ErrorPropagator> makePropagator(const std::string& method, const Options& opts,
+                                                               bool keepSamples = false);
 
 //! --method: the listed method names ("all" = linear, unscented, montecarlo); `allowed` are the accepted names.
 std::vector<std::string> methodList(const Options& opts, const std::vector<std::string>& allowed);

@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""Render the reproduction's figures (PNG) from its CSV files, in the layout of the paper's Fig. 5-10.
+
+  python3 samples/reproduce/plot_figures.py CSV_DIR FIGURE_DIR
+
+Needs nothing but the CSV files (written by reproduce.py, or by your own `stereo_uncertainty sweep`/`point`
+runs with the same names), matplotlib and numpy. A figure whose CSV files are missing is skipped.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+SYSTEM_TITLES = {"rig": "two-camera rig (paper-rig)", "endoscope": "prism endoscope (paper-endoscope)"}
+METHODS = [("linear", "linearization", "-"), ("unscented", "unscented transform", "--"), ("montecarlo", "Monte Carlo", ":")]
+CHI2_2_9545 = -2 * math.log(1 - 0.9545)  # chi2 quantile, 2 degrees of freedom, P = 0.9545
+
+
+def read(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def have(*paths):
+    return all(os.path.exists(p) for p in paths)
+
+
+def ellipse(cxx, cxz, czz, q):
+    """Points of {d : d^T C^-1 d = q} for the 2x2 covariance C."""
+    C = np.array([[cxx, cxz], [cxz, czz]])
+    w, V = np.linalg.eigh(C)
+    t = np.linspace(0, 2 * np.pi, 200)
+    circle = np.stack([np.cos(t), np.sin(t)])
+    return V @ (np.sqrt(np.maximum(w, 0) * q)[:, None] * circle)
+
+
+def fig5(src, dst):
+    systems = [s for s in SYSTEM_TITLES if have(os.path.join(src, "fig5_%s.csv" % s))]
+    if not systems:
+        return
+    fig, axes = plt.subplots(len(systems), 2, figsize=(10, 4.2 * len(systems)), squeeze=False)
+    for i, s in enumerate(systems):
+        rows = read(os.path.join(src, "fig5_%s.csv" % s))
+        for j, row in enumerate(rows[:2]):
+            ax = axes[i][j]
+            for key, label, style in METHODS:
+                if key + "_cxx" not in row or row["status"] != "ok":
+                    continue
+                bx, bz = float(row[key + "_bias_x"]), float(row[key + "_bias_z"])
+                e = ellipse(float(row[key + "_cxx"]), float(row[key + "_cxz"]), float(row[key + "_czz"]), CHI2_2_9545)
+                ax.plot(bx + e[0], bz + e[1], style, label=label)
+                ax.plot([bx], [bz], "o", ms=4, color=ax.lines[-1].get_color())
+            ax.plot([0], [0], "k+", ms=10, label="true point")
+            ax.set_title("%s\n%s point (%.0f, %.0f, %.0f) mm, sigma_p = %g px" %
+                         (SYSTEM_TITLES[s], "centre" if j == 0 else "edge", float(row["x"]), float(row["y"]),
+                          float(row["z"]), float(row["sigma_p"])), fontsize=9)
+            ax.set_xlabel("x - x_true (mm)")
+            ax.set_ylabel("z - z_true (mm)")
+            ax.axis("equal")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+    fig.suptitle("Fig. 5: mean and 0.9545 confidence ellipse of (x, z)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig5_point_ellipses.png"), dpi=100)
+    plt.close(fig)
+
+
+def fig6(src, dst):
+    systems = [s for s in SYSTEM_TITLES if have(os.path.join(src, "fig6_%s.csv" % s))]
+    if not systems:
+        return
+    fig, axes = plt.subplots(1, len(systems), figsize=(6 * len(systems), 4.5), squeeze=False)
+    for i, s in enumerate(systems):
+        rows = [r for r in read(os.path.join(src, "fig6_%s.csv" % s)) if r["status"] == "ok"]
+        ax = axes[0][i]
+        for n, sigma in enumerate(sorted({r["sigma_p"] for r in rows}, key=float)):
+            sel = sorted([r for r in rows if r["sigma_p"] == sigma], key=lambda r: float(r["z"]))
+            z = [float(r["z"]) for r in sel]
+            color = "C%d" % n
+            ax.plot(z, [float(r["linear_sigma_z"]) for r in sel], "-", color=color, label="sigma_p = %g px" % float(sigma))
+            if "unscented_sigma_z" in sel[0]:
+                ax.plot(z, [float(r["unscented_sigma_z"]) for r in sel], "--", color=color)
+            if "montecarlo_sigma_z" in sel[0]:
+                ax.errorbar(z, [float(r["montecarlo_sigma_z"]) for r in sel],
+                            yerr=[2 * float(r["montecarlo_stderr_sigma_z"]) for r in sel], fmt="o", ms=3, color=color)
+        # Line styles: one legend entry per method, in black.
+        ax.plot([], [], "k-", label="linearization")
+        ax.plot([], [], "k--", label="unscented transform")
+        ax.errorbar([], [], yerr=[], fmt="ko", ms=3, label="Monte Carlo (+-2 s.e.)")
+        ax.set_yscale("log")
+        ax.set_xlabel("z (mm)")
+        ax.set_ylabel("sigma_z (mm)")
+        ax.set_title(SYSTEM_TITLES[s], fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8, loc="lower right")
+    fig.suptitle("Fig. 6: standard deviation of z versus z for several sigma_p (point on the axis)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig6_sigma_z.png"), dpi=100)
+    plt.close(fig)
+
+
+def fig7(src, dst):
+    systems = [s for s in SYSTEM_TITLES if have(os.path.join(src, "fig7_%s_samples.csv" % s))]
+    if not systems:
+        return
+    fig, axes = plt.subplots(1, len(systems), figsize=(6 * len(systems), 4.2), squeeze=False)
+    for i, s in enumerate(systems):
+        d2 = np.array([float(r["d2"]) for r in read(os.path.join(src, "fig7_%s_samples.csv" % s))])
+        ax = axes[0][i]
+        ax.hist(d2, bins=80, range=(0, 20), density=True, alpha=0.6, label="Monte Carlo, %d samples" % len(d2))
+        x = np.linspace(0.01, 20, 400)
+        ax.plot(x, np.sqrt(x) * np.exp(-x / 2) / math.sqrt(2 * math.pi), "k-", label="chi2 density, 3 d.o.f.")
+        ax.set_xlabel("squared Mahalanobis distance of the estimate")
+        ax.set_ylabel("probability density")
+        ax.set_title(SYSTEM_TITLES[s] + ", edge point", fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Fig. 7: Monte Carlo Mahalanobis distances against chi2(3)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig7_mahalanobis.png"), dpi=100)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    src, dst = sys.argv[1], sys.argv[2]
+    os.makedirs(dst, exist_ok=True)
+    for f in (fig5, fig6, fig7):
+        f(src, dst)
+
+
+if __name__ == "__main__":
+    main()

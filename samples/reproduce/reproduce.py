@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Reproduce the experiments of section 3 of Gorevoy, Kolyuchkin & Machikhin (2018) on the built-in systems.
+
+Runs the stereo_uncertainty tool to write one CSV per figure into OUT (default out/reproduction), prints a
+compact table per experiment (ours beside the paper's statements), and renders the figures with
+plot_figures.py. Monte Carlo sample counts are reduced from the paper's 10^5 where a figure has many cells
+(see SAMPLES below); every figure states its counts.
+
+  python3 samples/reproduce/reproduce.py --tool build/bin/stereo_uncertainty [--out DIR] [--figures DIR]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Monte Carlo samples per cell: the single-point figures use the paper's 10^5; the sweeps 2*10^4 (sigma has a
+# relative standard error of 1/sqrt(2n) = 0.5%, reported beside every comparison).
+SAMPLES = {"fig5": 100000, "fig6": 20000, "fig7": 100000}
+
+SYSTEMS = {
+    # name: (calib, z of Fig. 5/7, sigma_p of Fig. 5/7, z range of Fig. 6, sigma_p values of Fig. 6)
+    "rig": ("paper-rig", 2500, 1.0, "1000:3000:250", "0.1,0.3,0.5,1"),
+    "endoscope": ("paper-endoscope", 30, 0.3, "10:40:2.5", "0.1,0.3,0.5,1"),
+}
+
+
+def run(tool, *args):
+    cmd = [tool] + [str(a) for a in args]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("reproduce: '%s' failed: %s" % (" ".join(cmd), r.stderr.strip()))
+    return r.stdout
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def fnum(row, key):
+    return float(row[key])
+
+
+def points_experiments(tool, out):
+    """Fig. 5-7: the error of points. Returns the summary rows for the table."""
+    summary = []
+    for name, (calib, z5, s5, zrange, sigmas) in SYSTEMS.items():
+        f5 = os.path.join(out, "fig5_%s.csv" % name)
+        run(tool, "sweep", "--calib", calib, "--z", z5, "--x-frac", "0,0.8", "--sigma-p", s5, "--method", "all",
+            "--samples", SAMPLES["fig5"], "--output", f5)
+        f6 = os.path.join(out, "fig6_%s.csv" % name)
+        run(tool, "sweep", "--calib", calib, "--z", zrange, "--x-frac", "0", "--sigma-p", sigmas, "--method", "all",
+            "--samples", SAMPLES["fig6"], "--output", f6)
+        # Fig. 7: the edge point of Fig. 5, its Monte Carlo estimates and their Mahalanobis distances.
+        edge = [r for r in read_csv(f5)][1]
+        f7 = os.path.join(out, "fig7_%s_samples.csv" % name)
+        j7 = os.path.join(out, "fig7_%s.json" % name)
+        run(tool, "point", "--calib", calib, "--point=%s,%s,%s" % (edge["x"], edge["y"], edge["z"]), "--sigma-p", s5,
+            "--method", "montecarlo", "--samples", SAMPLES["fig7"], "--output", j7, "--samples-output", f7)
+        mc7 = json.load(open(j7))["methods"]["montecarlo"]
+
+        # Methods vs Monte Carlo: the largest relative sigma difference over Fig. 5's points and Fig. 6's grid at
+        # the paper's sigma_p, and separately over all of Fig. 6's sigma_p (beyond the paper).
+        def compare(rows):
+            # Each method's largest |sigma / sigma_MC - 1| (with the row), and the largest |difference| in units of
+            # the Monte Carlo standard error (what tells a real difference from Monte Carlo noise).
+            worst = {"linear": (0.0, None), "unscented": (0.0, None)}
+            inse = {"linear": 0.0, "unscented": 0.0}
+            se, bias = 0.0, (0.0, None)
+            for row in rows:
+                if row["status"] != "ok":
+                    continue
+                for axis in "xyz":
+                    mc = fnum(row, "montecarlo_sigma_" + axis)
+                    se = max(se, fnum(row, "montecarlo_stderr_sigma_" + axis) / mc)
+                    for m in worst:
+                        d = abs(fnum(row, "%s_sigma_%s" % (m, axis)) / mc - 1)
+                        if d > worst[m][0]:
+                            worst[m] = (d, row)
+                        inse[m] = max(inse[m], d * mc / fnum(row, "montecarlo_stderr_sigma_" + axis))
+                b = abs(fnum(row, "montecarlo_bias_z")) / fnum(row, "z")
+                if b > bias[0]:
+                    bias = (b, row)
+            return worst, se, bias, inse
+
+        six = read_csv(f6)
+        paper = [r for r in six if float(r["sigma_p"]) == s5] + read_csv(f5)
+        worst, se, bias, inse = compare(paper)
+        summary.append((name, "methods differ < 1%% for points (sigma vs Monte Carlo, sigma_p = %g px)" % s5,
+                        "linearization %.2f%% (%.1f s.e.), UT %.2f%% (%.1f s.e.); MC s.e. <= %.2f%%" %
+                        (100 * worst["linear"][0], inse["linear"], 100 * worst["unscented"][0], inse["unscented"],
+                         100 * se)))
+        summary.append((name, "bias below 0.1%% of z (sigma_p = %g px)" % s5,
+                        "largest Monte Carlo |bias z| / z = %.3f%%" % (100 * bias[0])))
+        worst, se, bias, inse = compare(six)
+        where = lambda r: "z = %g mm, sigma_p = %g px" % (float(r["z"]), float(r["sigma_p"])) if r else "-"
+        summary.append((name, "(beyond the paper) all sigma_p of Fig. 6, up to 1 px",
+                        "linearization %.2f%% (%.1f s.e., %s), UT %.2f%% (%.1f s.e.); bias %.3f%% of z (%s)" %
+                        (100 * worst["linear"][0], inse["linear"], where(worst["linear"][1]),
+                         100 * worst["unscented"][0], inse["unscented"], 100 * bias[0], where(bias[1]))))
+        summary.append((name, "Mahalanobis distances follow chi2(3) (Fig. 7)",
+                        "KS %.4f, 1%% critical value %.4f (%d samples)" %
+                        (mc7["ks_statistic"], mc7["ks_critical_1pct"], mc7["samples"])))
+    return summary
+
+
+def print_table(title, rows):
+    print("\n" + title)
+    w1 = max(len(r[0]) for r in rows)
+    w2 = max(len(r[1]) for r in rows)
+    print("  %-*s  %-*s  %s" % (w1, "system", w2, "the paper", "ours"))
+    for r in rows:
+        print("  %-*s  %-*s  %s" % (w1, r[0], w2, r[1], r[2]))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tool", required=True, help="path to the stereo_uncertainty executable")
+    ap.add_argument("--out", default="out/reproduction", help="directory of the CSV files")
+    ap.add_argument("--figures", default=None, help="directory of the PNG figures (default: OUT)")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    start = time.time()
+    rows = points_experiments(a.tool, a.out)
+    print_table("Points (Fig. 5-7; Monte Carlo %d samples per point, %d per cell of Fig. 6)" %
+                (SAMPLES["fig5"], SAMPLES["fig6"]), rows)
+    with open(os.path.join(a.out, "summary.json"), "w") as f:
+        json.dump([{"system": r[0], "paper": r[1], "ours": r[2]} for r in rows], f, indent=1)
+    figures = a.figures or a.out
+    # Debian's python3-matplotlib belongs to /usr/bin/python3, which may not be the python3 first in PATH.
+    python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    subprocess.run([python, os.path.join(HERE, "plot_figures.py"), a.out, figures], check=True)
+    print("\nCSV files in %s, figures in %s (%.0f s)" % (a.out, figures, time.time() - start))
+
+
+if __name__ == "__main__":
+    main()

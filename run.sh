@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # stereo_uncertainty: the two commands of the README.
-#   ./run.sh          installs what is missing (Debian 12), builds, and runs the main job on the built-in system
+#   ./run.sh          installs what is missing (Debian 12), builds, and runs the main job: the reproduction of the
+#                     paper's experiments on the built-in systems (tables on stdout, CSV + PNG in out/reproduction)
 #   ./run.sh test     installs what is missing, builds, and runs the whole standalone test suite (unit + end-to-end)
+#   ./run.sh figures  the reproduction, writing the figures into doc/figures (the committed ones)
 # The build goes to ./build (the tool is build/bin/stereo_uncertainty). Set SU_JOBS to change the parallelism.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -31,16 +33,20 @@ build() {
 
 install_dependencies
 build
+# Debian's python3-matplotlib belongs to /usr/bin/python3 (a python3 earlier in PATH may lack it).
 case "${1:-main}" in
   main)
-    shift || true
-    ./build/bin/stereo_uncertainty demo "$@"
+    /usr/bin/python3 samples/reproduce/reproduce.py --tool build/bin/stereo_uncertainty --out out/reproduction
+    ;;
+  figures)
+    /usr/bin/python3 samples/reproduce/reproduce.py --tool build/bin/stereo_uncertainty --out out/reproduction \
+      --figures doc/figures
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"${SU_JOBS:-$(nproc)}"
     ;;
   *)
-    echo "usage: ./run.sh [test]" >&2
+    echo "usage: ./run.sh [test|figures]" >&2
     exit 2
     ;;
 esac

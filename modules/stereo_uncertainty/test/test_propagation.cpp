@@ -493,11 +493,14 @@ TEST(StereoUncertainty_MonteCarloPropagator, independentOfThreadCountAndReproduc
     mp.seed = 99;
     const PointUncertainty c = MonteCarloPropagator::create(mp)->propagatePoint(tri, p, errors);
     EXPECT_NE(0.0, cv::norm(a.mean - c.mean));
-    // Another seed: the two runs agree within 4 of their combined standard errors.
+    // Another seed: the two runs' means and sigmas agree within 3 of their combined standard errors (the issue's
+    // criterion; each comparison fails by chance with probability 0.27%, and the seeds are fixed).
     for (int ax = 0; ax < 3; ++ax)
     {
         const double se = std::hypot(a.monteCarlo.stderrMean.at<double>(ax), c.monteCarlo.stderrMean.at<double>(ax));
-        EXPECT_LE(std::abs(a.mean[ax] - c.mean[ax]), 4 * se);
+        EXPECT_LE(std::abs(a.mean[ax] - c.mean[ax]), 3 * se);
+        const double ses = std::hypot(a.monteCarlo.stderrSigma.at<double>(ax), c.monteCarlo.stderrSigma.at<double>(ax));
+        EXPECT_LE(std::abs(a.sigma()[ax] - c.sigma()[ax]), 3 * ses);
     }
 }
 

@@ -38,7 +38,7 @@ model).
 - **Errors.** Contract violations (bad shapes, non-finite or invalid parameters) throw
   cv::Exception at entry, with a message that names the argument. Data-dependent failures (a point
   behind a view, total internal reflection, no convergence) never throw: they are reported as a
-  #Status value per point, and batch calls keep going.
+  cv::stereo_uncertainty::Status value per point, and batch calls keep going.
 
 @{
     @defgroup stereo_uncertainty_models Image formation models
@@ -47,6 +47,11 @@ model).
     @defgroup stereo_uncertainty_measurements Geometric measurements and their confidence intervals
     @defgroup stereo_uncertainty_io Calibration files
 @}
+*/
+
+/** @namespace cv::stereo_uncertainty
+@brief The stereo_uncertainty module: image formation models, optimal triangulation, and the error propagation
+of @cite Gorevoy2018 (see @ref stereo_uncertainty).
 */
 
 #endif  // OPENCV_STEREO_UNCERTAINTY_HPP

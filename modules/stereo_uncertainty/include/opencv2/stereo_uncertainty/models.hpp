@@ -45,7 +45,9 @@ the last refracting surface for a prism view. v is the unit direction (world fra
  */
 struct CV_EXPORTS_W_SIMPLE Ray
 {
+    //! The optical axis: c = (0, 0, 0), v = (0, 0, 1).
     CV_WRAP Ray() : c(0, 0, 0), v(0, 0, 1) {}
+    //! The ray from c_ (mm, world frame) along v_ (unit, world frame; not normalized here).
     Ray(const Vec3d& c_, const Vec3d& v_) : c(c_), v(v_) {}
     CV_PROP_RW Vec3d c;  //!< a point on the ray, world frame, mm
     CV_PROP_RW Vec3d v;  //!< unit direction, world frame
@@ -54,7 +56,7 @@ struct CV_EXPORTS_W_SIMPLE Ray
 /** @brief An image formation model of N views: the forward map (world point -> image point of view i) and
 the inverse map (image point of view i -> world ray), their Jacobians, and the calibration parameter vector k.
 
-This is the interface of section 1 of @cite Gorevoy2018: every triangulation and error propagation algorithm
+This is the interface of section 1 of @cite Gorevoy2018. Every triangulation and error propagation algorithm
 of the module takes any model implementing it. Both maps exist for every model; hasExplicitForward() tells
 which one is closed-form (pinhole: forward; prism: inverse), which selects the default triangulation cost.
 
@@ -134,7 +136,7 @@ public:
     /** @brief Batch forward map of many points into one view.
 
     @param view zero-based view index.
-    @param worldPoints Nx3 1-channel or Nx1/1xN 3-channel array, or vector<Point3d>/vector<Point3f>; world frame, mm.
+    @param worldPoints Nx3 1-channel or Nx1/1xN 3-channel array, or `vector<Point3d>`/`vector<Point3f>`; world frame, mm.
     @param imagePoints output Nx2 CV_64F, px (NaN where the status is not STATUS_OK).
     @param status optional output Nx1 CV_32S #Status per point; STATUS_OUTSIDE_IMAGE marks valid pixels
     that fall outside the view's image.
@@ -148,7 +150,7 @@ public:
     /** @brief Batch inverse map of many image points of one view.
 
     @param view zero-based view index.
-    @param imagePoints Nx2 1-channel or Nx1/1xN 2-channel array, or vector<Point2d>/vector<Point2f>; px.
+    @param imagePoints Nx2 1-channel or Nx1/1xN 2-channel array, or `vector<Point2d>`/`vector<Point2f>`; px.
     @param rayOrigins output Nx3 CV_64F, the points c (world frame, mm; NaN where not STATUS_OK).
     @param rayDirections output Nx3 CV_64F, the unit directions v (world frame).
     @param status optional output Nx1 CV_32S #Status per point.
@@ -242,7 +244,7 @@ public:
                                                const Size& imageSize, InputArray R, InputArray T);
 
     /** @brief An N-view rig (N >= 1; triangulation needs N >= 2).
-    @param cameraMatrices N 3x3 camera matrices, px (vector<Mat> or vector<Matx33d>).
+    @param cameraMatrices N 3x3 camera matrices, px (`vector<Mat>` or `vector<Matx33d>`).
     @param distCoeffs N distortion vectors (4, 5, 8, 12 or 14 coefficients, or empty), or an empty list for no
     distortion in any view.
     @param imageSizes N image sizes, px, or an empty vector for unknown sizes.

@@ -53,7 +53,7 @@ struct CV_EXPORTS_W_SIMPLE ConfidenceEllipsoid
     CV_PROP_RW Vec3d center;      //!< world frame, mm
     CV_PROP_RW Vec3d semiAxes;    //!< lengths of the semi-axes, mm, largest first
     CV_PROP_RW Matx33d axes;      //!< column i is the unit direction of semi-axis i (world frame)
-    CV_PROP_RW double probability;
+    CV_PROP_RW double probability;  //!< P, in (0, 1)
 };
 
 /** @brief What a Monte Carlo run measured besides the mean and covariance (all zero/empty for the other
@@ -77,6 +77,12 @@ struct CV_EXPORTS_W_SIMPLE MonteCarloStatistics
     CV_PROP_RW Mat samples;      //!< (numSamples - numFailed) x d estimates, when MonteCarloPropagator::Params::keepSamples
     CV_PROP_RW Mat mahalanobis;  //!< their squared Mahalanobis distances, same rows, when keepSamples
 };
+/** @var MonteCarloStatistics::upper
+d x 1: the (1+P)/2 quantile of the samples of each component (mm), the upper bound of the percentile interval. */
+/** @var MonteCarloStatistics::stderrLower
+d x 1: the standard error of each lower bound (mm), from the order statistics. */
+/** @var MonteCarloStatistics::stderrUpper
+d x 1: the standard error of each upper bound (mm), from the order statistics. */
 
 //! @brief The estimated error of one triangulated point.
 struct CV_EXPORTS_W_SIMPLE PointUncertainty
@@ -171,6 +177,7 @@ Sigma_p this gives Sigma_x = N_p^-1 of eq. (8).
 class CV_EXPORTS_W LinearizationPropagator : public ErrorPropagator
 {
 public:
+    //! Creates the propagator (it has no parameters).
     CV_WRAP static Ptr<LinearizationPropagator> create();
 };
 
@@ -190,8 +197,10 @@ covariance estimate is then not guaranteed positive semi-definite. alpha <= 0 or
 class CV_EXPORTS_W UnscentedPropagator : public ErrorPropagator
 {
 public:
+    //! The scaling parameters of the UT (\f$\alpha, \beta, \kappa\f$ of eq. (12)-(13)).
     struct CV_EXPORTS_W_SIMPLE Params
     {
+        //! The paper's setting: alpha = 1, beta = 0, kappa = 4.
         CV_WRAP Params() : alpha(1.0), beta(0.0), kappa(4.0) {}
         CV_PROP_RW double alpha;  //!< spread of the sigma points, > 0. Default 1 (the paper's).
         CV_PROP_RW double beta;   //!< prior knowledge of the distribution (2 is optimal for a Gaussian). Default 0 (the paper's).
@@ -199,6 +208,7 @@ public:
     };
     //! @throws cv::Exception StsOutOfRange when alpha <= 0 or a parameter is not finite.
     CV_WRAP static Ptr<UnscentedPropagator> create(const UnscentedPropagator::Params& params = UnscentedPropagator::Params());
+    //! The parameters it was created with.
     CV_WRAP virtual UnscentedPropagator::Params getParams() const = 0;
 
     /** @brief The sigma points and weights of eq. (12) for a random vector.
@@ -233,8 +243,10 @@ computed from all samples.
 class CV_EXPORTS_W MonteCarloPropagator : public ErrorPropagator
 {
 public:
+    //! Sample counts, seed and intervals of the simulation; the fixed or the adaptive mode.
     struct CV_EXPORTS_W_SIMPLE Params
     {
+        //! The defaults below (fixed mode, 10^5 samples).
         CV_WRAP Params() : numSamples(100000), seed(20181206), probability(0.9545), keepSamples(false), tolerance(0),
                            batchSize(10000), maxSamples(10000000) {}
         CV_PROP_RW int numSamples;      //!< samples in the fixed mode, >= 2. Default 10^5 (the paper's).
@@ -249,6 +261,7 @@ public:
     };
     //! @throws cv::Exception StsOutOfRange for numSamples < 2, probability outside (0, 1), tolerance < 0, ...
     CV_WRAP static Ptr<MonteCarloPropagator> create(const MonteCarloPropagator::Params& params = MonteCarloPropagator::Params());
+    //! The parameters it was created with.
     CV_WRAP virtual MonteCarloPropagator::Params getParams() const = 0;
 };
 

@@ -43,8 +43,10 @@ positive definite.
 class CV_EXPORTS_W Triangulator : public Algorithm
 {
 public:
+    //! Settings of the triangulation: the cost and the convergence of Levenberg-Marquardt.
     struct CV_EXPORTS_W_SIMPLE Params
     {
+        //! The defaults below.
         CV_WRAP Params();
         //! A #TriangulationCost. Default COST_DEFAULT.
         CV_PROP_RW int cost;
@@ -119,7 +121,7 @@ the distorted images (eq. (4) of @cite Gorevoy2018).
 @param distCoeffs2 distortion of camera 2.
 @param R rotation from camera-1 to camera-2 coordinates (3x3 or 3x1 rotation vector).
 @param T translation, mm: x2 = R x1 + T.
-@param imagePoints1 N points in image 1 (Nx2 or vector<Point2f/2d>), px.
+@param imagePoints1 N points in image 1 (Nx2 or `vector<Point2f>`/`vector<Point2d>`), px.
 @param imagePoints2 N points in image 2, px.
 @param points3d output N x 3 CV_64F, camera-1 frame, mm.
 @param status optional output N x 1 CV_32S #Status.

@@ -162,6 +162,15 @@ main() {
     echo "contrib_build.sh: stereo_uncertainty is not among the modules to be built, see $WORK/configure.log" >&2; exit 1
   fi
 
+  # OpenCV's rule for the Python binding generator depends on the headers' mtimes, not on their list
+  # (headers.txt): a header added with an older mtime (another clone, a checkout) would leave stale
+  # bindings, and cv2.cpp would not see it. Regenerate whenever the list changed.
+  GEN="$BUILD/modules/python_bindings_generator"
+  if [ -f "$GEN/headers.txt" ] && ! cmp -s "$GEN/headers.txt" "$WORK/python_headers.last"; then
+    rm -f "$GEN"/pyopencv_generated_*.h "$GEN/pyopencv_signatures.json"
+    cp "$GEN/headers.txt" "$WORK/python_headers.last"
+  fi
+
   step "3b. build OpenCV's modules (-j$JOBS)"
   cmake --build "$BUILD" -j "$JOBS" --target opencv_core opencv_calib3d opencv_ts
   if [ "$PREPARE_ONLY" = 1 ]; then

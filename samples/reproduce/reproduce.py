@@ -72,6 +72,7 @@ def points_experiments(tool, out):
             # the Monte Carlo standard error (what tells a real difference from Monte Carlo noise).
             worst = {"linear": (0.0, None), "unscented": (0.0, None)}
             inse = {"linear": 0.0, "unscented": 0.0}
+            sq = {"linear": [0.0, 0], "unscented": [0.0, 0]}  # for the RMS of the differences in standard errors
             se, bias = 0.0, (0.0, None)
             for row in rows:
                 if row["status"] != "ok":
@@ -83,27 +84,32 @@ def points_experiments(tool, out):
                         d = abs(fnum(row, "%s_sigma_%s" % (m, axis)) / mc - 1)
                         if d > worst[m][0]:
                             worst[m] = (d, row)
-                        inse[m] = max(inse[m], d * mc / fnum(row, "montecarlo_stderr_sigma_" + axis))
+                        z = d * mc / fnum(row, "montecarlo_stderr_sigma_" + axis)
+                        inse[m] = max(inse[m], z)
+                        sq[m][0] += z * z
+                        sq[m][1] += 1
                 b = abs(fnum(row, "montecarlo_bias_z")) / fnum(row, "z")
                 if b > bias[0]:
                     bias = (b, row)
-            return worst, se, bias, inse
+            rms = {m: math.sqrt(sq[m][0] / max(1, sq[m][1])) for m in sq}
+            return worst, se, bias, inse, rms
 
         six = read_csv(f6)
         paper = [r for r in six if float(r["sigma_p"]) == s5] + read_csv(f5)
-        worst, se, bias, inse = compare(paper)
+        worst, se, bias, inse, rms = compare(paper)
         summary.append((name, "methods differ < 1%% for points (sigma vs Monte Carlo, sigma_p = %g px)" % s5,
-                        "linearization %.2f%% (%.1f s.e.), UT %.2f%% (%.1f s.e.); MC s.e. <= %.2f%%" %
-                        (100 * worst["linear"][0], inse["linear"], 100 * worst["unscented"][0], inse["unscented"],
-                         100 * se)))
+                        "largest: linearization %.2f%%, UT %.2f%% (MC s.e. <= %.2f%%); in MC s.e.: largest %.1f / %.1f, "
+                        "RMS %.2f / %.2f (1 = MC noise)" %
+                        (100 * worst["linear"][0], 100 * worst["unscented"][0], 100 * se, inse["linear"],
+                         inse["unscented"], rms["linear"], rms["unscented"])))
         summary.append((name, "bias below 0.1%% of z (sigma_p = %g px)" % s5,
                         "largest Monte Carlo |bias z| / z = %.3f%%" % (100 * bias[0])))
-        worst, se, bias, inse = compare(six)
+        worst, se, bias, inse, rms = compare(six)
         where = lambda r: "z = %g mm, sigma_p = %g px" % (float(r["z"]), float(r["sigma_p"])) if r else "-"
         summary.append((name, "(beyond the paper) all sigma_p of Fig. 6, up to 1 px",
-                        "linearization %.2f%% (%.1f s.e., %s), UT %.2f%% (%.1f s.e.); bias %.3f%% of z (%s)" %
-                        (100 * worst["linear"][0], inse["linear"], where(worst["linear"][1]),
-                         100 * worst["unscented"][0], inse["unscented"], 100 * bias[0], where(bias[1]))))
+                        "largest: linearization %.2f%% (%s), UT %.2f%%; RMS in MC s.e. %.2f / %.2f; bias %.3f%% of z (%s)" %
+                        (100 * worst["linear"][0], where(worst["linear"][1]), 100 * worst["unscented"][0],
+                         rms["linear"], rms["unscented"], 100 * bias[0], where(bias[1]))))
         summary.append((name, "Mahalanobis distances follow chi2(3) (Fig. 7)",
                         "KS %.4f, 1%% critical value %.4f (%d samples)" %
                         (mc7["ks_statistic"], mc7["ks_critical_1pct"], mc7["samples"])))

@@ -84,7 +84,7 @@ int cmdSweep(int argc, char** argv)
     }
     Options opts("sweep", "Evaluates the chosen methods over a grid of the working volume and writes one row per grid "
                           "cell: the inputs, then per method the bias, sigma and covariance per axis (Monte Carlo adds "
-                          "standard errors, percentile bounds and the KS statistic).",
+                          "standard errors, percentile bounds and the KS statistic; cell i uses the seed --seed + i).",
                  specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
@@ -105,9 +105,8 @@ int cmdSweep(int argc, char** argv)
             if (!(s > 0))
                 throw UsageError("--sigma-p: every value must be positive");
     }
-    std::vector<cv::Ptr<ErrorPropagator>> props;
     for (const std::string& m : methods)
-        props.push_back(makePropagator(m, opts));
+        makePropagator(m, opts);  // reject bad method parameters before the sweep starts
 
     std::vector<PointCell> cells;
     for (double z : zs)
@@ -154,10 +153,18 @@ int cmdSweep(int argc, char** argv)
         const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, errors.imagePointCov);
         for (size_t m = 0; m < methods.size(); ++m)
         {
+            // Monte Carlo uses seed + cell index: independent draws per cell, so its errors are independent too.
+            cv::Ptr<ErrorPropagator> prop = makePropagator(methods[m], opts);
+            if (methods[m] == "montecarlo")
+            {
+                MonteCarloPropagator::Params mp = prop.dynamicCast<MonteCarloPropagator>()->getParams();
+                mp.seed = (int)((mp.seed + (long long)i) % 2147483647);
+                prop = MonteCarloPropagator::create(mp);
+            }
             PointUncertainty u;
             u.status = st;
             if (st == STATUS_OK)
-                u = props[m]->propagatePoint(tri, p, errors, c.X);
+                u = prop->propagatePoint(tri, p, errors, c.X);
             if (st == STATUS_OK && u.status != STATUS_OK)
                 st = u.status;
             appendPointResult(u, methods[m] == "montecarlo", row);

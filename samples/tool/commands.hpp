@@ -17,6 +17,7 @@ int cmdProject(int argc, char** argv);
 int cmdTriangulate(int argc, char** argv);
 int cmdDemo(int argc, char** argv);
 int cmdPoint(int argc, char** argv);
+int cmdMeasure(int argc, char** argv);
 int cmdSweep(int argc, char** argv);
 
 //! The stacked image points (1 x 2N) of a world point; throws UsageError naming `what` when a view does not see it.

@@ -24,6 +24,7 @@ const Subcommand kSubcommands[] = {
     {"project", su_tool::cmdProject, "project world points (x,y,z) into every view"},
     {"triangulate", su_tool::cmdTriangulate, "triangulate image points (u1,v1,...,uN,vN) optimally"},
     {"point", su_tool::cmdPoint, "predict the bias and covariance of a triangulated point, by every method"},
+    {"measure", su_tool::cmdMeasure, "predict the error and confidence interval of a length, area, distance or angle"},
     {"sweep", su_tool::cmdSweep, "evaluate the methods over a grid of the working volume (one row per cell)"},
     {"demo", su_tool::cmdDemo, "the main job: project, add noise, triangulate on a built-in system, print errors"},
 };

@@ -1,0 +1,92 @@
+# measure: every method on a segment of each built-in system; the JSON holds what the contract says and the
+# paper's relations between the methods hold; bad input is a one-line error and leaves no file.
+source "$(dirname "$0")/lib_e2e.sh"
+
+# check_json FILE TRUE: the contract's fields, and the relations every run must show: the interval analyses
+# contain the Monte Carlo interval and the ellipsoid range, and lin/UT + interval analysis nearly coincide.
+check_json() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["kind"] == "length" and j["unit"] == "mm", j["kind"]
+assert abs(j["true_value"] - float(sys.argv[2])) < 1e-9, j["true_value"]
+m = j["methods"]
+assert sorted(m) == sorted(["linear", "unscented", "montecarlo", "interval-linear", "interval-unscented", "ellipsoid"]), list(m)
+for k, v in m.items():
+    assert v["status"] == "ok", (k, v["status"])
+    assert len(v["interval"]) == 2 and v["interval"][0] < v["interval"][1], (k, v["interval"])
+for k in ("linear", "unscented", "montecarlo"):
+    for f in ("mean", "bias", "sigma"):
+        assert isinstance(m[k][f], float), (k, f)
+    assert abs(m[k]["bias"] - (m[k]["mean"] - j["true_value"])) < 1e-9
+mc = m["montecarlo"]
+assert mc["samples"] == 20000 and mc["failed"] == 0, mc
+for f in ("shortest_interval", "stderr_interval"):
+    assert len(mc[f]) == 2, f
+h = mc["histogram"]
+assert len(h["edges"]) == len(h["counts"]) + 1 and sum(h["counts"]) == 20000
+assert mc["shortest_interval"][1] - mc["shortest_interval"][0] <= mc["interval"][1] - mc["interval"][0] + 1e-12
+lo, hi = mc["interval"]
+se = mc["stderr_interval"]
+for k in ("interval-linear", "interval-unscented", "ellipsoid"):
+    a, b = m[k]["interval"]
+    assert a <= lo + 4 * se[0] and b >= hi - 4 * se[1], (k, m[k]["interval"], mc["interval"])
+    assert m[k]["region_dof"] == 6, m[k]
+e, il, iu = m["ellipsoid"]["interval"], m["interval-linear"]["interval"], m["interval-unscented"]["interval"]
+assert iu[0] <= e[0] + 1e-12 and e[1] <= iu[1] + 1e-12, (e, iu)
+w = iu[1] - iu[0]
+assert abs(il[0] - iu[0]) < 0.01 * w and abs(il[1] - iu[1]) < 0.01 * w, (il, iu)
+print("MC", mc["interval"], "skewness", round(mc["skewness"], 3), "IA-UT", iu, "ellipsoid", e)
+PY
+}
+
+# The paper's x-segment (r = 1 mm) on the endoscope at z = 25 mm, with the = form for a leading '-'.
+"$TOOL" measure --calib paper-endoscope --kind length "--points=-0.5,0,25;0.5,0,25" --sigma-p 0.3 --samples 20000 \
+  --output "$WORK/endo.json" >"$WORK/endo.txt"
+check_json "$WORK/endo.json" 1 && pass "paper-endoscope x-segment" || fail "paper-endoscope x-segment: $(cat "$WORK/endo.txt")"
+# Skewed: Monte Carlo's mean is above the true length, its interval is not symmetric about the mean.
+python3 - "$WORK/endo.json" <<'PY' && pass "x-segment skewed and biased" || fail "x-segment not skewed"
+import json, sys
+mc = json.load(open(sys.argv[1]))["methods"]["montecarlo"]
+assert mc["skewness"] - 4 * mc["stderr_skewness"] > 1, mc["skewness"]
+assert mc["bias"] > 4 * mc["stderr_mean"], mc["bias"]
+lo, hi = mc["interval"]
+assert hi - mc["mean"] > 2 * (mc["mean"] - lo), mc["interval"]
+PY
+
+# A 100 mm z-segment on the rig, "--points value" with a leading '-', YAML output.
+"$TOOL" measure --kind length --points "0,0,950;0,0,1050" --sigma-p 1 --samples 20000 --output "$WORK/rig.json" >/dev/null
+check_json "$WORK/rig.json" 100 && pass "paper-rig z-segment" || fail "paper-rig z-segment"
+"$TOOL" measure --kind length --points "-50,0,1000;50,0,1000" --method linear,ellipsoid --output "$WORK/rig.yml" >/dev/null
+grep -q "ellipsoid:" "$WORK/rig.yml" && pass "yaml output, space form with a leading '-'" || fail "yaml output: $(head -5 "$WORK/rig.yml")"
+
+# The other kinds run and report a value in their unit; calibration error from the shipped file.
+"$TOOL" measure --kind area --points "0,0,1000;100,0,1000;0,100,1000" --method linear,interval-unscented --output "$WORK/area.json" >/dev/null
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j['unit']=='mm^2' and abs(j['true_value']-5000)<1e-6" "$WORK/area.json" \
+  && pass "area" || fail "area"
+"$TOOL" measure --kind angle --points "100,0,1000;0,0,1000;0,100,1000" --method unscented,ellipsoid --output "$WORK/angle.json" >/dev/null
+python3 -c "import json,sys,math; j=json.load(open(sys.argv[1])); assert j['unit']=='rad' and abs(j['true_value']-math.pi/2)<1e-9" "$WORK/angle.json" \
+  && pass "angle" || fail "angle"
+"$TOOL" measure --calib "$DATA/paper_rig.yml" --calib-cov --kind point-plane --points "100,0,900;50,-50,1000;150,-50,1000;100,50,1000" \
+  --method linear,unscented --output "$WORK/plane.yml" >/dev/null
+grep -q "calibration_error: 1" "$WORK/plane.yml" && pass "point-plane with calibration error" || fail "point-plane with calibration error"
+"$TOOL" measure --kind polyline --points "0,0,1000;10,0,1000;10,10,1000;0,10,1000" --method linear --output "$WORK/poly.json" >/dev/null
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert abs(j['true_value']-30)<1e-9" "$WORK/poly.json" && pass "polyline" || fail "polyline"
+
+expect_error "wrong number of points" "--points: kind 'length' takes 2 points, got 3" \
+  "$TOOL" measure --kind length --points "0,0,1000;1,0,1000;2,0,1000" --output "$WORK/out.json"
+expect_error "too few plane points" "kind 'point-plane' takes 4 points, got 3" \
+  "$TOOL" measure --kind point-plane --points "0,0,1000;1,0,1000;2,0,1000" --output "$WORK/out.json"
+expect_error "coincident points" "--points: points 1 and 2 coincide" \
+  "$TOOL" measure --kind length --points "0,0,1000;0,0,1000" --output "$WORK/out.json"
+expect_error "collinear plane points" "collinear" \
+  "$TOOL" measure --kind point-plane --points "0,50,1000;0,0,1000;10,0,1000;20,0,1000" --output "$WORK/out.json"
+expect_error "probability 1" "--probability" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --probability 1 --output "$WORK/out.json"
+expect_error "probability 0" "--probability" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --probability 0 --output "$WORK/out.json"
+expect_error "unknown kind" "--kind: 'volume'" "$TOOL" measure --kind volume --points "0,0,1000;10,0,1000" --output "$WORK/out.json"
+expect_error "bad method" "--method" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --method exact --output "$WORK/out.json"
+expect_error "malformed point" "point 2.*not x,y,z" "$TOOL" measure --kind length --points "0,0,1000;10,0" --output "$WORK/out.json"
+expect_error "point not seen" "not seen by view" "$TOOL" measure --kind length --points "0,0,1000;0,0,-10" --output "$WORK/out.json"
+expect_error "csv output refused" "structured" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --output "$WORK/out.csv"
+if "$TOOL" measure --help | grep -q "usage: stereo_uncertainty measure"; then pass "measure --help"; else fail "measure --help"; fi
+finish

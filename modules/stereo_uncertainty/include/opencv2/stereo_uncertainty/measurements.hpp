@@ -278,20 +278,26 @@ enum MeasurementAnalysis
     {y : (y - m)^T Sigma_y^-1 (y - m) <= chi2_d(P)}, min and max of r by constrained optimization in the
     whitened coordinates w (y = m + V diag(sqrt(lambda)) w, |w|^2 <= chi2_d(P)). For SegmentLength it is solved
     exactly: r^2 is a quadratic in w, and its extrema over the ball reduce to a 1-D secular equation for the
-    Lagrange multiplier (with the "hard case" handled). For any other measurement: projected Newton iterations
-    on the sphere |w| = rho (with backtracking and a gradient fallback), started from -+ rho times the direction
-    of the gradient and -+ rho times the 3 principal curvature directions of r at the centre, and an interior
-    descent when the multiplier shows the optimum is inside; a local method, so the range is a lower bound of the
-    exact one (exact when r has no other local extrema on the sphere). Never wider than ANALYSIS_INTERVAL with
+    Lagrange multiplier (with the "hard case" handled). For any other measurement: Newton iterations on the KKT
+    system grad r = mu w, |w| = rho (the Hessian by central differences of the gradient; backtracking, and a
+    projected-gradient fallback), started from +- rho times the gradient direction at the centre (+ for the
+    maximum, - for the minimum) and from -+ rho times the 3 principal curvature directions (a short
+    segment-like r grows fastest along those), followed by a projected ascent inside the ball when the
+    multiplier shows that the extremum is interior (a fold of r, e.g. an angle reaching pi). This is a local method: the range found is inside the exact one, and equal to it
+    unless r has a better local extremum that no start reaches (the unit tests compare it with the exact
+    segment solution and with sampled surfaces). Never wider than ANALYSIS_INTERVAL with
     REGION_CIRCUMSCRIBED_BOX (the box contains the ellipsoid). */
     ANALYSIS_ELLIPSOID = 2
 };
 
 /** @brief The decorrelating transform of ANALYSIS_INTERVAL: y = m + T z, Cov[z] = I, T T^T = Sigma_y.
 
-Both turn the confidence ellipsoid into the ball |z|^2 <= chi2_d(P), whose circumscribed box |z_j| <= sqrt(chi2_d(P))
-is the region; they differ in the box (any rotation of z keeps the ball but turns the box), and interval
-arithmetic's bound depends on it.
+Both turn the confidence ellipsoid into the ball |z|^2 <= chi2_d(P), whose circumscribed box
+|z_j| <= sqrt(chi2_d(P)) is the default region; they differ in the box (any rotation of z keeps the ball but
+turns the box), and interval arithmetic's bound depends on it. On the paper's 1 mm x-segment at z = 10 mm the
+principal axes happened to give [0.980, 1.038] mm for the UT's points and [0.971, 1.063] for linearization's
+(whose exactly repeated eigenvalues the eigensolver resolved differently); the symmetric square root gives
+[0.971, 1.065] for both.
  */
 enum MeasurementDecorrelation
 {

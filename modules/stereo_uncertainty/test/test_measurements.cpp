@@ -344,6 +344,52 @@ TEST(StereoUncertainty_IntervalArithmetic, specialCases)
     expectThrowMentioning([] { ia::atan2(ia::Interval(-1, 1), ia::Interval(1, 2)); }, "y must be >= 0");
 }
 
+TEST(StereoUncertainty_IntervalArithmetic, everyMeasurementEnclosesItsValuesOverABox)
+{
+    // Measurement::intervalValue of every built-in on random affine boxes (coordinates c + A e, e in [-1, 1]^k,
+    // A a random 3M x k matrix with entries of 0.05-0.2 mm, so the points move by ~1 mm around a configuration of
+    // 10 mm): r at 500 random e of the box (and at its centre) lies inside the enclosure. The enclosure is
+    // rigorous, so no tolerance.
+    RNG rng(23);
+    const std::vector<std::pair<Ptr<Measurement>, int>> cases = {
+        {SegmentLength::create(), 2},      {TriangleArea::create(), 3},          {PointLineDistance::create(), 3},
+        {PointPlaneDistance::create(), 4}, {AngleBetweenSegments::create(3), 3}, {AngleBetweenSegments::create(4), 4},
+        {PolylineLength::create(), 4}};
+    for (const auto& c : cases)
+        for (int trial = 0; trial < 10; ++trial)
+        {
+            const int M = c.second, n = 3 * M, k = n;
+            const double scale = trial < 5 ? 0.05 : 0.2;
+            std::vector<ia::AffineForm> coords(n);
+            Mat A(n, k, CV_64F);
+            rng.fill(A, RNG::NORMAL, 0, scale);
+            for (int i = 0; i < n; ++i)
+            {
+                coords[i].center = rng.uniform(-10.0, 10.0);
+                coords[i].coeffs.assign(A.ptr<double>(i), A.ptr<double>(i) + k);
+            }
+            ia::Interval I;
+            const int st = c.first->intervalValue(coords.data(), M, I);
+            ASSERT_TRUE(st == MEASUREMENT_OK || st == MEASUREMENT_UNBOUNDED) << c.first->kind();
+            std::vector<double> y(n);
+            for (int s = 0; s <= 500; ++s)
+            {
+                for (int i = 0; i < n; ++i)
+                {
+                    y[i] = coords[i].center;
+                    for (int j = 0; s > 0 && j < k; ++j)
+                        y[i] += A.at<double>(i, j) * rng.uniform(-1.0, 1.0);
+                }
+                double r;
+                if (c.first->value(y.data(), M, r) == MEASUREMENT_OK)
+                {
+                    EXPECT_TRUE(I.contains(r)) << c.first->kind() << " trial " << trial << ": " << r << " not in ["
+                                               << I.lo << ", " << I.hi << "]";
+                }
+            }
+        }
+}
+
 // ---- the exact range over an ellipsoid ----------------------------------------------------------------
 
 /** The ellipsoid range is the range: r at `samples` random points of the ellipsoid's surface (where the

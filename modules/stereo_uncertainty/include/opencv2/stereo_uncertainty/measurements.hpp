@@ -62,13 +62,19 @@ Constructing from a double gives the point interval; the arithmetic operators an
 enclosure of the set {f(x, y) : x in X, y in Y}. */
 struct CV_EXPORTS Interval
 {
-    double lo, hi;
+    double lo;  //!< lower bound (may be -inf)
+    double hi;  //!< upper bound (may be +inf)
+    //! [0, 0].
     Interval() : lo(0), hi(0) {}
+    //! The point interval [v, v] (explicit: a double never turns into an interval silently).
     explicit Interval(double v) : lo(v), hi(v) {}
-    //! @throws cv::Exception (StsBadArg) when lo > hi or a bound is NaN.
+    //! [lo_, hi_]. @throws cv::Exception (StsBadArg) when lo_ > hi_ or a bound is NaN.
     Interval(double lo_, double hi_);
+    //! The midpoint (lo + hi) / 2.
     double mid() const { return 0.5 * (lo + hi); }
+    //! hi - lo.
     double width() const { return hi - lo; }
+    //! lo <= v <= hi.
     bool contains(double v) const { return lo <= v && v <= hi; }
     //! Both bounds finite.
     bool isBounded() const;
@@ -76,18 +82,25 @@ struct CV_EXPORTS Interval
     static Interval entire();
 };
 
+//! [a.lo + b.lo, a.hi + b.hi].
 CV_EXPORTS Interval operator+(const Interval& a, const Interval& b);
+//! [a.lo - b.hi, a.hi - b.lo].
 CV_EXPORTS Interval operator-(const Interval& a, const Interval& b);
+//! [-a.hi, -a.lo].
 CV_EXPORTS Interval operator-(const Interval& a);
+//! The smallest and largest of the four products of bounds; entire() if a factor is unbounded.
 CV_EXPORTS Interval operator*(const Interval& a, const Interval& b);
 //! Division; a divisor interval that contains 0 gives entire() (no finite enclosure).
 CV_EXPORTS Interval operator/(const Interval& a, const Interval& b);
+//! a + [b, b].
 CV_EXPORTS Interval operator+(const Interval& a, double b);
+//! [a, a] * b.
 CV_EXPORTS Interval operator*(double a, const Interval& b);
 //! x^2: {x^2 : x in a}, tighter than a * a when a contains 0 (no dependency problem).
 CV_EXPORTS Interval sqr(const Interval& a);
 //! sqrt of the part of a that is >= 0 (a sum of squares may dip below 0 only by rounding); [0, 0] if hi < 0.
 CV_EXPORTS Interval sqrt(const Interval& a);
+//! {|x| : x in a}.
 CV_EXPORTS Interval abs(const Interval& a);
 //! acos of a clipped to [-1, 1], in [0, pi] (rad).
 CV_EXPORTS Interval acos(const Interval& a);
@@ -101,18 +114,24 @@ forms of one evaluation). Linear operations are exact in the e_j (err collects r
 exact interval of the form over the box. */
 struct CV_EXPORTS AffineForm
 {
+    //! The constant 0.
     AffineForm() : center(0), err(0) {}
+    //! The constant c (no e_j).
     explicit AffineForm(double c) : center(c), err(0) {}
-    double center;
-    std::vector<double> coeffs;
+    double center;               //!< the value at e = 0
+    std::vector<double> coeffs;  //!< coefficient of e_j (missing trailing entries are 0)
     double err;  //!< >= 0: a bound on the accumulated rounding error
     //! [center - sum |coeffs| - err, center + sum |coeffs| + err], rounded outward.
     Interval range() const;
 };
 
+//! Exact sum (coefficient-wise).
 CV_EXPORTS AffineForm operator+(const AffineForm& a, const AffineForm& b);
+//! Exact difference: the shared e_j cancel (x - x is 0).
 CV_EXPORTS AffineForm operator-(const AffineForm& a, const AffineForm& b);
+//! Exact negation.
 CV_EXPORTS AffineForm operator-(const AffineForm& a);
+//! Exact scaling.
 CV_EXPORTS AffineForm operator*(double s, const AffineForm& a);
 
 }  // namespace ia
@@ -201,6 +220,7 @@ Degenerate (gradient undefined, value 0) when the points coincide. */
 class CV_EXPORTS_W SegmentLength : public Measurement
 {
 public:
+    //! The measurement (stateless).
     CV_WRAP static Ptr<SegmentLength> create();
 };
 
@@ -209,6 +229,7 @@ Degenerate (gradient undefined, value 0) when the points are collinear (or two c
 class CV_EXPORTS_W TriangleArea : public Measurement
 {
 public:
+    //! The measurement (stateless).
     CV_WRAP static Ptr<TriangleArea> create();
 };
 
@@ -218,6 +239,7 @@ on the line (the distance is 0 and not differentiable). */
 class CV_EXPORTS_W PointLineDistance : public Measurement
 {
 public:
+    //! The measurement (stateless).
     CV_WRAP static Ptr<PointLineDistance> create();
 };
 
@@ -227,6 +249,7 @@ plane (the distance is 0 and not differentiable). */
 class CV_EXPORTS_W PointPlaneDistance : public Measurement
 {
 public:
+    //! The measurement (stateless).
     CV_WRAP static Ptr<PointPlaneDistance> create();
 };
 
@@ -249,6 +272,7 @@ Degenerate when two consecutive points coincide. numPoints() is the minimum, 2. 
 class CV_EXPORTS_W PolylineLength : public Measurement
 {
 public:
+    //! The measurement (stateless).
     CV_WRAP static Ptr<PolylineLength> create();
 };
 
@@ -314,7 +338,7 @@ enum MeasurementDecorrelation
 };
 
 /** @brief The confidence region of the M points used by ANALYSIS_INTERVAL: a box |z_j| <= h in the
-decorrelated variables z (unit variances, see #MeasurementDecorrelation).
+decorrelated variables z (unit variances; the transform is a MeasurementDecorrelation).
 
 The paper asks for "the chi2 quantile of the chosen probability" with x^ assumed normal: the region that has
 probability P under that assumption is the ellipsoid (y - m)^T Sigma_y^-1 (y - m) <= chi2_d(P), d the number of
@@ -338,12 +362,16 @@ enum MeasurementRegion
 /** @brief An interval [lower, upper] with its (nominal) coverage probability. */
 struct CV_EXPORTS_W_SIMPLE Interval
 {
+    //! [0, 0] of probability 0.
     CV_WRAP Interval() : lower(0), upper(0), probability(0) {}
+    //! [lower_, upper_] of probability probability_.
     Interval(double lower_, double upper_, double probability_) : lower(lower_), upper(upper_), probability(probability_) {}
-    CV_PROP_RW double lower;        //!< in the measurement's unit
-    CV_PROP_RW double upper;
+    CV_PROP_RW double lower;        //!< lower bound, in the measurement's unit
+    CV_PROP_RW double upper;        //!< upper bound
     CV_PROP_RW double probability;  //!< P
+    //! upper - lower.
     CV_WRAP double width() const { return upper - lower; }
+    //! lower <= r <= upper.
     CV_WRAP bool contains(double r) const { return lower <= r && r <= upper; }
 };
 
@@ -389,9 +417,10 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     samples y_(r) and y_(r+q), q = round(P n), the shortest. Shorter than the percentile interval when r^ is
     skewed. */
     CV_PROP_RW Interval shortestInterval;
-    /** Standard errors of the shortest interval's bounds: those of the sample quantiles at the bounds' ranks
-    (order statistics; an approximation that ignores the variability of the choice of r). */
-    CV_PROP_RW double stderrShortestLower, stderrShortestUpper;
+    /** Standard error of shortestInterval.lower: that of the sample quantile at the bound's rank (order
+    statistics; an approximation that ignores the variability of the choice of r). */
+    CV_PROP_RW double stderrShortestLower;
+    CV_PROP_RW double stderrShortestUpper;  //!< standard error of shortestInterval.upper
     CV_PROP_RW double skewness;        //!< sample skewness m3 / m2^1.5 of r^
     CV_PROP_RW double stderrSkewness;  //!< its standard error (delta method with the sample moments up to 6)
     CV_PROP_RW Mat histogramCounts;    //!< 1 x B CV_32S: samples per bin (MeasurementPropagator::Params::histogramBins)
@@ -423,8 +452,10 @@ numSamples, seed, ..., are the propagator's).
 class CV_EXPORTS_W MeasurementPropagator : public Algorithm
 {
 public:
+    //! The analysis and its settings.
     struct CV_EXPORTS_W_SIMPLE Params
     {
+        //! The defaults below.
         CV_WRAP Params()
             : analysis(ANALYSIS_MOMENTS), probability(0.9545), region(REGION_CIRCUMSCRIBED_BOX),
               decorrelation(DECORRELATION_SYMMETRIC), degreesOfFreedom(0), histogramBins(50), keepSamples(false)
@@ -450,7 +481,9 @@ public:
     CV_WRAP static Ptr<MeasurementPropagator> create(const Ptr<ErrorPropagator>& propagator,
                                                      const MeasurementPropagator::Params& params = MeasurementPropagator::Params());
 
+    //! The parameters it was created with.
     CV_WRAP virtual MeasurementPropagator::Params getParams() const = 0;
+    //! The propagator it was created with (for Monte Carlo, the one given, not the internal copy).
     CV_WRAP virtual Ptr<ErrorPropagator> getPropagator() const = 0;
 
     /** @brief The error of measurement r of M points.

@@ -9,7 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make pkg-config libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev libboost-math-dev
-          python3 python3-numpy python3-matplotlib)
+          python3 python3-numpy python3-matplotlib doxygen texlive-binaries)
 
 install_dependencies() {
   local missing=()

@@ -19,9 +19,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "build_docs.sh: installing ${missing[*]}"
   sudo=""
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
-  install() { DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null; }
+  apt_install() { DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "$@" >/dev/null; }
   # A fresh machine may have no package lists yet: update only if the plain install fails.
-  install "${missing[@]}" || { $sudo apt-get update -qq && install "${missing[@]}"; }
+  apt_install "${missing[@]}" || { $sudo apt-get update -qq && apt_install "${missing[@]}"; }
 fi
 
 # Doxygen runs bibtex in the output directory on a copy of the .bib and its own doxygen.bst. Without

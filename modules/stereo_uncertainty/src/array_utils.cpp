@@ -126,6 +126,13 @@ Mat squareRoot(const Mat& S)
             B(a, b) = S.at<double>(idx[a], idx[b]);
     Eigen::MatrixXd Lb;
     Eigen::LLT<Eigen::MatrixXd> llt(B);
+    if (llt.info() != Eigen::Success)
+    {
+        // Exactly singular (perfectly correlated components): the Cholesky factor of B + 1e-12 diag(B), the limit
+        // of the Cholesky factors of the nearly singular matrices around it. The UT depends on the square root
+        // chosen, so switching to another factorization here would make its result jump at singularity.
+        llt.compute(B + 1e-12 * Eigen::MatrixXd(B.diagonal().asDiagonal()));
+    }
     if (llt.info() == Eigen::Success)
         Lb = llt.matrixL();
     else

@@ -36,8 +36,9 @@ Mat whitener(const Mat& S);
 
 /** A square root L of a symmetric positive semi-definite S (L L^T = S): the lower Cholesky factor of the
 block of components with non-zero variance, embedded with zero rows and columns for the components of zero
-variance; if that block is only semi-definite (perfect correlation), the symmetric square root from its
-eigen-decomposition (negative rounding-level eigenvalues clipped to zero). */
+variance. If that block is only semi-definite (perfect correlation), the Cholesky factor of the block plus
+1e-12 of its diagonal (continuous with the nearly singular case); only if that fails too, the symmetric
+square root from its eigen-decomposition. */
 Mat squareRoot(const Mat& S);
 
 }  // namespace detail

@@ -16,7 +16,8 @@
 //
 // Input Jacobians at a zero residual (x on every ray, as for the true point of a design study):
 //    reprojection: dr/dp = -W, dr/dk = W dp^/dk;
-//    ray distance: dr/dp = W (beta_i = 0 kills the derivatives of M and of the basis: dbeta/dp = M),
+//    ray distance: dr/dp = W (beta_i = 0 kills the derivative of M; the basis' derivative gives the
+//                  -s E^T dv term already in M: dbeta/dp = M),
 //                  dr/dk = W M^-1 dbeta/dk, dbeta_i/dk = E_i^T dc_i/dk - s_i E_i^T dv_i/dk.
 // Away from a zero residual these are the Gauss-Newton parts only; the propagator then differentiates the
 // gradient numerically (see propagation.cpp).

@@ -99,7 +99,6 @@ TEST(StereoUncertainty_Propagation, linearModelIsExactForLinearizationAndUnscent
     errors.paramCov = covK;
     errors.imagePointBias = (Mat_<double>(4, 1) << 0.1, -0.2, 0.05, 0.3);
     errors.paramBias = (Mat_<double>(4, 1) << -0.1, 0.02, 0.0, 0.1);
-    const Ptr<Triangulator> tri = Triangulator::create(model, covP);
     const Vec3d X(1, 2, 3);
     const Mat p = imagePointsOf(*model, X);
 
@@ -118,20 +117,29 @@ TEST(StereoUncertainty_Propagation, linearModelIsExactForLinearizationAndUnscent
     const Mat expectedCov = N.inv() + G * covK * G.t();
     const Mat expectedBias = G * (Mat(errors.imagePointBias) - Mat(errors.paramBias));
 
-    // Sigma_x is ~1e-4 mm^2 here; 1e-12 relative is the rounding level of these 3x3 and 4x4 products.
-    const double tol = 1e-12 * maxAbs(expectedCov);
+    // Both costs: the affine views' rays have a constant direction, so the ray-distance cost is exactly linear
+    // too, and its bias checks the signs of its dr/dp and dr/dk (a covariance alone is blind to them).
+    // Sigma_x is ~1e-4 mm^2 here; 1e-12 relative is the rounding level of these 3x3 and 4x4 products for the
+    // reprojection cost; the ray cost's origins lie 1e4 back along the rays, which costs four more digits.
     UnscentedPropagator::Params odd;
     odd.alpha = 0.5;
     odd.beta = 2;
     odd.kappa = -1;
-    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
-                                             Ptr<ErrorPropagator>(UnscentedPropagator::create()),
-                                             Ptr<ErrorPropagator>(UnscentedPropagator::create(odd))})
+    for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
     {
-        const PointUncertainty u = prop->propagatePoint(tri, p, errors, Vec3d(X));
-        ASSERT_EQ(STATUS_OK, u.status);
-        EXPECT_LE(maxAbs(Mat(u.covariance) - expectedCov), tol) << prop->getDefaultName();
-        EXPECT_LE(maxAbs(Mat(u.bias) - expectedBias), 1e-11) << prop->getDefaultName();
+        Triangulator::Params tp;
+        tp.cost = cost;
+        const Ptr<Triangulator> tri = Triangulator::create(model, covP, tp);
+        const double tol = (cost == COST_REPROJECTION ? 1e-12 : 1e-10) * maxAbs(expectedCov);
+        for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                                 Ptr<ErrorPropagator>(UnscentedPropagator::create()),
+                                                 Ptr<ErrorPropagator>(UnscentedPropagator::create(odd))})
+        {
+            const PointUncertainty u = prop->propagatePoint(tri, p, errors, Vec3d(X));
+            ASSERT_EQ(STATUS_OK, u.status);
+            EXPECT_LE(maxAbs(Mat(u.covariance) - expectedCov), tol) << prop->getDefaultName() << " cost " << cost;
+            EXPECT_LE(maxAbs(Mat(u.bias) - expectedBias), 1e-9) << prop->getDefaultName() << " cost " << cost;
+        }
     }
 }
 
@@ -157,6 +165,27 @@ TEST(StereoUncertainty_UnscentedPropagator, sigmaPointsReproduceMeanAndCovarianc
     EXPECT_LE(maxAbs(C - cov), 1e-14);
     for (int l = 0; l < X.rows; ++l)
         EXPECT_EQ(0.0, X.at<double>(l, 2) - 3.0);
+}
+
+TEST(StereoUncertainty_UnscentedPropagator, centreCovarianceWeightInClosedForm)
+{
+    // y = x^2, x ~ N(mu, s^2), m = 1: the sigma points are mu and mu +- sqrt(1 + lambda) s, and the UT variance is
+    // 4 mu^2 s^2 + (alpha^2 kappa + beta) s^4 (expand the weighted sum; beta enters only through w_c0). With
+    // alpha = 0.5, beta = 2, kappa = 2: 4 mu^2 s^2 + 2.5 s^4.
+    UnscentedPropagator::Params p;
+    p.alpha = 0.5;
+    p.beta = 2;
+    p.kappa = 2;
+    const double mu = 1.5, sd = 0.7;
+    Mat X, wm, wc;
+    UnscentedPropagator::create(p)->sigmaPoints(Mat(1, 1, CV_64F, Scalar(mu)), Mat(1, 1, CV_64F, Scalar(sd * sd)), X, wm, wc);
+    double mean = 0, var = 0;
+    for (int l = 0; l < 3; ++l)
+        mean += wm.at<double>(l) * X.at<double>(l) * X.at<double>(l);
+    for (int l = 0; l < 3; ++l)
+        var += wc.at<double>(l) * std::pow(X.at<double>(l) * X.at<double>(l) - mean, 2);
+    EXPECT_NEAR(mu * mu + sd * sd, mean, 1e-14);  // the UT's mean of x^2 is exact
+    EXPECT_NEAR(4 * mu * mu * sd * sd + 2.5 * std::pow(sd, 4), var, 1e-13);
 }
 
 TEST(StereoUncertainty_UnscentedPropagator, rejectsInvalidParameters)
@@ -215,7 +244,8 @@ TEST(StereoUncertainty_Propagation, distributionHelpersMatchKnownValues)
 
 /** Monte Carlo tolerance for a standard deviation: the method must agree with Monte Carlo within
 `claim` (relative) plus 4 Monte Carlo standard errors of the MC sigma (the MC's own error, 4 sigma so that
-a correct method fails with probability ~1e-4 per comparison). */
+a correct method fails with probability ~1e-4 per comparison). With 2e4 samples that allows ~3% in all;
+the 1% claim itself is checked with 1e6 samples by the DISABLED_ test below (4 s.e. = 0.3%). */
 void expectSigmaAgrees(double sigmaMethod, double sigmaMc, double stderrMc, double claim, const std::string& what)
 {
     EXPECT_LE(std::abs(sigmaMethod - sigmaMc), claim * sigmaMc + 4 * stderrMc)
@@ -279,6 +309,25 @@ TEST(StereoUncertainty_Propagation, methodsAgreeWithMonteCarloOnPaperEndoscope)
     checkMethodsAgainstMonteCarlo(endo, {{Vec3d(0, 0, 10), 0.3}, {Vec3d(2, 1, 10), 0.3}, {Vec3d(0, 0, 25), 0.3},
                                          {Vec3d(0, 0, 40), 0.3}, {Vec3d(8, 4, 30), 0.3}},
                                   20000, 0.01);
+}
+
+TEST(StereoUncertainty_Propagation, unscentedBiasAgreesWithMonteCarlo)
+{
+    // The second-order bias of the endoscope at z = 40 mm (sigma_p = 0.3 px) is about 0.01 mm: Monte Carlo with
+    // 2e5 samples resolves it (s.e. ~0.0014 mm, so |bias| > 4 s.e.), the UT must agree within 4 s.e., and the
+    // first-order linearization, which has no bias, would fail the first check.
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.09));
+    const Ptr<Triangulator> tri = Triangulator::create(endo, errors.imagePointCov);
+    const Mat p = imagePointsOf(*endo, Vec3d(0, 0, 40));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 200000;
+    const PointUncertainty um = MonteCarloPropagator::create(mp)->propagatePoint(tri, p, errors, Vec3d(0, 0, 40));
+    const PointUncertainty uu = UnscentedPropagator::create()->propagatePoint(tri, p, errors, Vec3d(0, 0, 40));
+    const double se = um.monteCarlo.stderrMean.at<double>(2);
+    EXPECT_GT(std::abs(um.bias[2]), 4 * se);
+    EXPECT_LE(std::abs(uu.bias[2] - um.bias[2]), 4 * se) << "UT " << uu.bias[2] << " MC " << um.bias[2] << " +- " << se;
 }
 
 TEST(StereoUncertainty_Propagation, endoscopeFirstOrderSigmaZMatchesSpec)
@@ -518,10 +567,13 @@ TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeReachesTheTolerance)
     EXPECT_LT(u.monteCarlo.numSamples, mp.maxSamples);
     EXPECT_EQ(0, u.monteCarlo.numSamples % mp.batchSize);
     // At the stop, the standard errors of what it reports are at most about delta / 2 (2 s.e. <= delta).
+    // The percentile bounds are the slowest figures (they decide the stop): check them too.
     for (int a = 0; a < 3; ++a)
     {
         EXPECT_LE(2 * u.monteCarlo.stderrMean.at<double>(a), mp.tolerance * 1.5);
         EXPECT_LE(2 * u.monteCarlo.stderrSigma.at<double>(a), mp.tolerance * 1.5);
+        EXPECT_LE(2 * u.monteCarlo.stderrLower.at<double>(a), mp.tolerance * 1.5);
+        EXPECT_LE(2 * u.monteCarlo.stderrUpper.at<double>(a), mp.tolerance * 1.5);
     }
 }
 

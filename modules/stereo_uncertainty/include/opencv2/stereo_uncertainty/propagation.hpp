@@ -73,7 +73,10 @@ struct CV_EXPORTS_W_SIMPLE MonteCarloStatistics
     /** Kolmogorov-Smirnov distance between the empirical distribution of the squared Mahalanobis distances
     (w.r.t. the sample mean and covariance) and chi2 with d degrees of freedom. */
     CV_PROP_RW double ksStatistic;
-    CV_PROP_RW double ksCriticalValue;  //!< 1.628 / sqrt(n): the asymptotic 1% critical value of ksStatistic
+    /** 1.628 / sqrt(n): Kolmogorov's asymptotic 1% critical value for a fully specified distribution. The
+    distances use the sample mean and covariance, which makes ksStatistic smaller (Lilliefors), so this bound is
+    conservative: the simulated 1% value for d = 3 is about 1.23 / sqrt(n). */
+    CV_PROP_RW double ksCriticalValue;
     CV_PROP_RW Mat samples;      //!< (numSamples - numFailed) x d estimates, when MonteCarloPropagator::Params::keepSamples
     CV_PROP_RW Mat mahalanobis;  //!< their squared Mahalanobis distances, same rows, when keepSamples
 };
@@ -186,7 +189,9 @@ public:
 The random vector is (p, k) with mean (p-bar + E[p - p-bar], k-bar + E[k - k-bar]) and covariance
 diag(Sigma_p, Sigma_k). Components of zero variance (fixed calibration parameters, or all of k without
 calibration error) are constants, not random: they are left out of the vector, so m counts only the
-random components (m = 2NM without calibration error, as in the paper). The square root of (m+lambda)Sigma
+random components (m = 2NM without calibration error, as in the paper). Keeping m0 such components in the
+vector would be the same as this UT with kappa + m0 instead of kappa (sigmaPoints() keeps them: there m is
+the full dimension of what it is given). The square root of (m+lambda)Sigma
 is the Cholesky factor L (columns of L) of the random block; if that block is only semi-definite
 (perfectly correlated parameters) the symmetric eigen-decomposition square root is used instead.
 

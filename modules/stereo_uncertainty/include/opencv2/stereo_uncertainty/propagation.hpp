@@ -80,12 +80,13 @@ struct CV_EXPORTS_W_SIMPLE MonteCarloStatistics
     CV_PROP_RW Mat samples;      //!< (numSamples - numFailed) x d estimates, when MonteCarloPropagator::Params::keepSamples
     CV_PROP_RW Mat mahalanobis;  //!< their squared Mahalanobis distances, same rows, when keepSamples
 };
-/** @var MonteCarloStatistics::upper
-d x 1: the (1+P)/2 quantile of the samples of each component (mm), the upper bound of the percentile interval. */
-/** @var MonteCarloStatistics::stderrLower
-d x 1: the standard error of each lower bound (mm), from the order statistics. */
-/** @var MonteCarloStatistics::stderrUpper
-d x 1: the standard error of each upper bound (mm), from the order statistics. */
+// (line comments, so that OpenCV's Python binding generator does not take them for the next class's docstring)
+//! @var MonteCarloStatistics::upper
+//! d x 1: the (1+P)/2 quantile of the samples of each component (mm), the upper bound of the percentile interval.
+//! @var MonteCarloStatistics::stderrLower
+//! d x 1: the standard error of each lower bound (mm), from the order statistics.
+//! @var MonteCarloStatistics::stderrUpper
+//! d x 1: the standard error of each upper bound (mm), from the order statistics.
 
 //! @brief The estimated error of one triangulated point.
 struct CV_EXPORTS_W_SIMPLE PointUncertainty

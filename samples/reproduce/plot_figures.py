@@ -127,12 +127,102 @@ def fig7(src, dst):
     plt.close(fig)
 
 
+SEGMENT_TITLES = {"x": "x-segment (-0.5, 0, z) - (0.5, 0, z)", "z": "z-segment (0, 0, z - 0.5) - (0, 0, z + 0.5)"}
+
+
+def fig8(src, dst):
+    segs = [o for o in SEGMENT_TITLES if have(os.path.join(src, "fig8_endoscope_%s.csv" % o))]
+    if not segs:
+        return
+    fig, axes = plt.subplots(len(segs), 2, figsize=(12, 4.5 * len(segs)), squeeze=False)
+    for i, o in enumerate(segs):
+        rows = read(os.path.join(src, "fig8_endoscope_%s.csv" % o))
+        z = np.array([float(r["z"]) for r in rows])
+        col = lambda k: np.array([float(r[k]) for r in rows])
+        for j, (est, label) in enumerate((("linear", "linearization"), ("unscented", "unscented transform"))):
+            ax = axes[i][j]
+            m, s = col(est + "_mean"), col(est + "_sigma")
+            ax.plot(z, m, "b-", label="E[r] (%s)" % label)
+            ax.plot(z, m - 2 * s, "b--", label="E[r] +- 2 sigma_r")
+            ax.plot(z, m + 2 * s, "b--")
+            ax.plot(z, col("interval_" + est + "_lower"), "r-", label="%s + interval analysis" % label)
+            ax.plot(z, col("interval_" + est + "_upper"), "r-")
+            ax.plot(z, col("ellipsoid_lower"), "m:", label="exact range over the ellipsoid (UT)")
+            ax.plot(z, col("ellipsoid_upper"), "m:")
+            ax.plot(z, col("montecarlo_mean"), "ko", ms=3, label="Monte Carlo E[r]")
+            ax.plot(z, col("montecarlo_lower"), "k^", ms=4, label="Monte Carlo 0.9545 percentile bounds")
+            ax.plot(z, col("montecarlo_upper"), "kv", ms=4)
+            ax.axhline(1.0, color="gray", lw=0.8)
+            ax.set_xlabel("z (mm)")
+            ax.set_ylabel("segment length r (mm)")
+            ax.set_title("%s, %s" % (SEGMENT_TITLES[o], label), fontsize=9)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7, loc="upper left")
+    fig.suptitle("Fig. 8: 1 mm segment on the endoscope, sigma_p = 0.3 px: estimates and 0.9545 intervals versus z",
+                 fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig8_segment_intervals.png"), dpi=100)
+    plt.close(fig)
+
+
+def fig9(src, dst):
+    panels = [(o, z) for o in SEGMENT_TITLES for z in (10, 30) if have(os.path.join(src, "fig9_%s_z%g.csv" % (o, z)))]
+    if not panels:
+        return
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8), squeeze=False)
+    for n, (o, z) in enumerate(panels):
+        rows = read(os.path.join(src, "fig9_%s_z%g.csv" % (o, z)))
+        lo = np.array([float(r["lower_edge"]) for r in rows])
+        hi = np.array([float(r["upper_edge"]) for r in rows])
+        c = np.array([float(r["count"]) for r in rows])
+        ax = axes[n // 2][n % 2]
+        ax.bar(lo, c / (c.sum() * (hi - lo)), width=hi - lo, align="edge", alpha=0.6, label="Monte Carlo")
+        ax.axvline(1.0, color="k", lw=1, label="true length")
+        ax.set_xlabel("estimated length r^ (mm)")
+        ax.set_ylabel("probability density")
+        ax.set_title("%s, z = %g mm" % (SEGMENT_TITLES[o], z), fontsize=9)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Fig. 9: distribution of the estimated segment length (endoscope, sigma_p = 0.3 px)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig9_segment_histograms.png"), dpi=100)
+    plt.close(fig)
+
+
+def fig10(src, dst):
+    segs = [o for o in SEGMENT_TITLES if have(os.path.join(src, "fig10_endoscope_%s.csv" % o))]
+    if not segs:
+        return
+    fig, axes = plt.subplots(1, len(segs), figsize=(6.5 * len(segs), 4.8), squeeze=False)
+    for i, o in enumerate(segs):
+        rows = read(os.path.join(src, "fig10_endoscope_%s.csv" % o))
+        z = np.array([float(r["z"]) for r in rows])
+        ax = axes[0][i]
+        kappas = sorted({int(k[1:k.index("_")]) for k in rows[0] if k.startswith("k") and "_" in k})
+        for n, k in enumerate(kappas):
+            col = lambda f: np.array([float(r["k%d_%s" % (k, f)]) for r in rows])
+            color = "C%d" % n
+            ax.plot(z, col("mean") + 2 * col("sigma"), "--", color=color, label="kappa = %d: E[r] +- 2 sigma_r" % k)
+            ax.plot(z, col("mean") - 2 * col("sigma"), "--", color=color)
+            ax.plot(z, col("upper"), "-", color=color, label="  UT + interval analysis")
+            ax.plot(z, col("lower"), "-", color=color)
+        ax.set_xlabel("z (mm)")
+        ax.set_ylabel("segment length r (mm)")
+        ax.set_title(SEGMENT_TITLES[o], fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=2, loc="upper left")
+    fig.suptitle("Fig. 10: the unscented transform with kappa = 0 ... 8 (endoscope, sigma_p = 0.3 px)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig10_kappa.png"), dpi=100)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     src, dst = sys.argv[1], sys.argv[2]
     os.makedirs(dst, exist_ok=True)
-    for f in (fig5, fig6, fig7):
+    for f in (fig5, fig6, fig7, fig8, fig9, fig10):
         f(src, dst)
 
 

@@ -116,6 +116,145 @@ def points_experiments(tool, out):
     return summary
 
 
+SEG_SAMPLES = 20000
+ENDO_Z = [10 + 2.5 * i for i in range(13)]
+KAPPAS = [0, 2, 4, 6, 8]
+METHOD_KEYS = ["linear", "unscented", "montecarlo", "interval-linear", "interval-unscented", "ellipsoid"]
+
+
+def segment_points(orientation, z, length):
+    h = length / 2.0
+    if orientation == "x":
+        return "%g,0,%g;%g,0,%g" % (-h, z, h, z)
+    return "0,0,%g;0,0,%g" % (z - h, z + h)
+
+
+def measure(tool, out, calib, orientation, z, length, sigma, extra=()):
+    path = os.path.join(out, "_measure.json")
+    run(tool, "measure", "--calib", calib, "--kind", "length", "--points=" + segment_points(orientation, z, length),
+        "--sigma-p", sigma, "--samples", SEG_SAMPLES, "--output", path, *extra)
+    return json.load(open(path))
+
+
+def write_rows(path, rows):
+    keys = list(rows[0].keys())
+    with open(path, "w") as f:
+        w = csv.DictWriter(f, keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def flatten(j, z):
+    row = {"z": z, "true_value": j["true_value"]}
+    for k in METHOD_KEYS:
+        m = j["methods"].get(k)
+        if not m:
+            continue
+        key = k.replace("-", "_")
+        row[key + "_status"] = m["status"]
+        for f in ("mean", "sigma"):
+            if f in m:
+                row["%s_%s" % (key, f)] = m[f]
+        row[key + "_lower"], row[key + "_upper"] = m["interval"]
+        if k == "montecarlo":
+            row["montecarlo_shortest_lower"], row["montecarlo_shortest_upper"] = m["shortest_interval"]
+            row["montecarlo_stderr_lower"], row["montecarlo_stderr_upper"] = m["stderr_interval"]
+            row["montecarlo_stderr_mean"] = m["stderr_mean"]
+            row["montecarlo_stderr_sigma"] = m["stderr_sigma"]
+            row["montecarlo_skewness"] = m["skewness"]
+            row["montecarlo_stderr_skewness"] = m["stderr_skewness"]
+    return row
+
+
+def segments_experiments(tool, out):
+    """Fig. 8-10 on the endoscope (1 mm x- and z-segments, sigma_p = 0.3 px) and the rig's segments."""
+    summary = []
+    res = {}
+    for o in ("x", "z"):
+        rows, k_rows = [], []
+        for z in ENDO_Z:
+            j = measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3)
+            rows.append(flatten(j, z))
+            if z in (10, 30):
+                h = j["methods"]["montecarlo"]["histogram"]
+                write_rows(os.path.join(out, "fig9_%s_z%g.csv" % (o, z)),
+                           [{"lower_edge": h["edges"][i], "upper_edge": h["edges"][i + 1], "count": h["counts"][i]}
+                            for i in range(len(h["counts"]))])
+            kr = {"z": z}
+            for kappa in KAPPAS:
+                jk = measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3,
+                             ("--method", "unscented,interval-unscented", "--kappa", kappa))
+                u, iu = jk["methods"]["unscented"], jk["methods"]["interval-unscented"]
+                kr["k%d_mean" % kappa], kr["k%d_sigma" % kappa] = u["mean"], u["sigma"]
+                kr["k%d_lower" % kappa], kr["k%d_upper" % kappa] = iu["interval"]
+            k_rows.append(kr)
+        write_rows(os.path.join(out, "fig8_endoscope_%s.csv" % o), rows)
+        write_rows(os.path.join(out, "fig10_endoscope_%s.csv" % o), k_rows)
+        res[o] = (rows, k_rows)
+
+    xr, zr = res["x"][0], res["z"][0]
+    f = lambda r, k: float(r[k])
+    summary.append(("endoscope", "x-segment: r skewed even at small z, biased, bias growing with z",
+                    "MC skewness %.2f +- %.2f (z = 10) .. %.2f (z = 40); bias %.4f mm (z = 10) .. %.4f mm (z = 40)" %
+                    (f(xr[0], "montecarlo_skewness"), f(xr[0], "montecarlo_stderr_skewness"),
+                     f(xr[-1], "montecarlo_skewness"), f(xr[0], "montecarlo_mean") - 1,
+                     f(xr[-1], "montecarlo_mean") - 1)))
+    near = [abs(f(r, "montecarlo_skewness")) for r in zr if f(r, "z") <= 25]
+    far = [abs(f(r, "montecarlo_skewness")) for r in zr if f(r, "z") > 25]
+    summary.append(("endoscope", "z-segment: near normal until z ~ 25 mm",
+                    "MC |skewness| <= %.2f for z <= 25 mm, up to %.2f beyond" % (max(near), max(far))))
+    lin = max(abs(f(r, "linear_sigma") / f(r, "montecarlo_sigma") - 1) for r in xr)
+    summary.append(("endoscope", "linearization gets sigma_r wrong for the x-segment",
+                    "sigma_r off by up to %.0f%% of Monte Carlo's" % (100 * lin)))
+    for o, rows in (("x", xr), ("z", zr)):
+        dm = max(abs(f(r, "unscented_mean") - f(r, "montecarlo_mean")) / f(r, "montecarlo_sigma") for r in rows)
+        ds = [f(r, "unscented_sigma") / f(r, "montecarlo_sigma") - 1 for r in rows]
+        summary.append(("endoscope", "UT gets E[r] and sigma_r right (%s-segment)" % o,
+                        "|E_UT - E_MC| <= %.2f sigma_MC; sigma_UT / sigma_MC - 1 from %+.1f%% to %+.1f%%" %
+                        (dm, 100 * min(ds), 100 * max(ds))))
+    for o, rows in (("x", xr), ("z", zr)):
+        gap = max(max(abs(f(r, "interval_linear_lower") - f(r, "interval_unscented_lower")),
+                      abs(f(r, "interval_linear_upper") - f(r, "interval_unscented_upper"))) /
+                  (f(r, "interval_unscented_upper") - f(r, "interval_unscented_lower")) for r in rows)
+        contain = all(f(r, "interval_unscented_lower") <= f(r, "montecarlo_lower") and
+                      f(r, "montecarlo_upper") <= f(r, "interval_unscented_upper") and
+                      f(r, "interval_linear_lower") <= f(r, "montecarlo_lower") and
+                      f(r, "montecarlo_upper") <= f(r, "interval_linear_upper") for r in rows)
+        ell = all(f(r, "interval_unscented_lower") <= f(r, "ellipsoid_lower") + 1e-12 and
+                  f(r, "ellipsoid_upper") <= f(r, "interval_unscented_upper") + 1e-12 for r in rows)
+        summary.append(("endoscope", "UT+interval and linearization+interval nearly the same, wider than MC (%s)" % o,
+                        "bounds differ by <= %.2f%% of the width; contain the MC interval at every z: %s; exact "
+                        "ellipsoid range inside the interval bound: %s" % (100 * gap, "yes" if contain else "NO",
+                                                                           "yes" if ell else "NO")))
+    for o in ("x", "z"):
+        krows = res[o][1]
+        ds = max((max(f(r, "k%d_sigma" % k) for k in KAPPAS) - min(f(r, "k%d_sigma" % k) for k in KAPPAS)) /
+                 f(r, "k4_sigma") for r in krows)
+        db = max(max(abs(f(r, "k%d_%s" % (k, b)) - f(r, "k4_%s" % b)) / f(r, "k4_%s" % b) for k in KAPPAS
+                     for b in ("lower", "upper")) for r in krows)
+        summary.append(("endoscope", "kappa 0..8: sigma_r changes up to 25%%, bounds < 0.2%% (%s)" % o,
+                        "sigma_r changes up to %.0f%%, interval bounds up to %.2f%%" % (100 * ds, 100 * db)))
+    # The rig: 10 mm and 100 mm x-segments at 1, 2, 3 m, sigma_p = 1 px (not in the paper).
+    rig_rows = []
+    for length in (10, 100):
+        for z in (1000, 2000, 3000):
+            r = flatten(measure(tool, out, "paper-rig", "x", z, length, 1.0), z)
+            r["length"] = length
+            rig_rows.append(r)
+    write_rows(os.path.join(out, "rig_segments.csv"), rig_rows)
+    for r in rig_rows:
+        summary.append(("rig", "(beyond the paper) %g mm x-segment at z = %g mm" % (f(r, "length"), f(r, "z")),
+                        "MC mean %.3f, sigma %.3f, skewness %.2f; sigma_lin/MC %.3f, sigma_UT/MC %.3f; "
+                        "MC [%.2f, %.2f], UT+interval [%.2f, %.2f], ellipsoid [%.2f, %.2f]" %
+                        (f(r, "montecarlo_mean"), f(r, "montecarlo_sigma"), f(r, "montecarlo_skewness"),
+                         f(r, "linear_sigma") / f(r, "montecarlo_sigma"),
+                         f(r, "unscented_sigma") / f(r, "montecarlo_sigma"), f(r, "montecarlo_lower"),
+                         f(r, "montecarlo_upper"), f(r, "interval_unscented_lower"), f(r, "interval_unscented_upper"),
+                         f(r, "ellipsoid_lower"), f(r, "ellipsoid_upper"))))
+    os.remove(os.path.join(out, "_measure.json"))
+    return summary
+
+
 def print_table(title, rows):
     print("\n" + title)
     w1 = max(len(r[0]) for r in rows)
@@ -136,6 +275,10 @@ def main():
     rows = points_experiments(a.tool, a.out)
     print_table("Points (Fig. 5-7; Monte Carlo %d samples per point, %d per cell of Fig. 6)" %
                 (SAMPLES["fig5"], SAMPLES["fig6"]), rows)
+    seg_rows = segments_experiments(a.tool, a.out)
+    print_table("Segment length (Fig. 8-10; sigma_p = 0.3 px on the endoscope, 1 px on the rig; P = 0.9545; Monte "
+                "Carlo %d samples per z)" % SEG_SAMPLES, seg_rows)
+    rows += seg_rows
     with open(os.path.join(a.out, "summary.json"), "w") as f:
         json.dump([{"system": r[0], "paper": r[1], "ours": r[2]} for r in rows], f, indent=1)
     figures = a.figures or a.out

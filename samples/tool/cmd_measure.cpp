@@ -104,20 +104,7 @@ int cmdMeasure(int argc, char** argv)
     std::vector<MethodRun> results;
     for (const std::string& m : methods)
     {
-        MeasurementPropagator::Params p;
-        p.probability = probability;
-        std::string base = m;
-        if (m == "interval-linear" || m == "interval-unscented")
-        {
-            p.analysis = ANALYSIS_INTERVAL;
-            base = m.substr(9);  // "linear" or "unscented"
-        }
-        else if (m == "ellipsoid")
-        {
-            p.analysis = ANALYSIS_ELLIPSOID;
-            base = "unscented";
-        }
-        const cv::Ptr<MeasurementPropagator> prop = MeasurementPropagator::create(makePropagator(base, opts), p);
+        const cv::Ptr<MeasurementPropagator> prop = makeMeasurementPropagator(m, opts, probability);
         MethodRun r;
         r.name = m;
         withProgress(m, [&] { r.u = prop->estimate(tri, measurement, P, errors, truePoints); });

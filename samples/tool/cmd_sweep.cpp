@@ -60,20 +60,143 @@ void appendPointResult(const PointUncertainty& u, bool mc, std::vector<double>& 
     row.push_back(st.numFailed);
 }
 
+//! Column names of one method's results for a measurement.
+std::vector<std::string> segmentColumns(const std::string& method)
+{
+    std::string m = method;
+    for (char& ch : m)
+        if (ch == '-')
+            ch = '_';
+    std::vector<std::string> c;
+    for (const char* f : {"mean", "bias", "sigma", "lower", "upper"})
+        c.push_back(m + "_" + f);
+    if (m == "montecarlo")
+        for (const char* f : {"shortest_lower", "shortest_upper", "stderr_mean", "stderr_sigma", "stderr_lower",
+                              "stderr_upper", "skewness", "stderr_skewness", "failed"})
+            c.push_back(m + "_" + f);
+    return c;
+}
+
+void appendSegmentResult(const MeasurementUncertainty& u, bool mc, std::vector<double>& row)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const bool ok = u.status == STATUS_OK;
+    const bool moments = u.analysis == ANALYSIS_MOMENTS;
+    for (double v : {u.mean, u.bias, u.sigma})
+        row.push_back(ok && moments ? v : nan);
+    row.push_back(ok ? u.interval.lower : nan);
+    row.push_back(ok ? u.interval.upper : nan);
+    if (!mc)
+        return;
+    for (double v : {u.shortestInterval.lower, u.shortestInterval.upper, u.stderrMean, u.stderrSigma, u.stderrLower,
+                     u.stderrUpper, u.skewness, u.stderrSkewness})
+        row.push_back(ok ? v : nan);
+    row.push_back(u.numFailed);
+}
+
+//! The segment grid: one row per (z, x, y, length, orientation, sigma_p), the segment centred at (x, y, z).
+int sweepSegments(const Options& opts, const Calibration& calib, const std::vector<std::string>& methods,
+                  const std::vector<double>& zs, const std::vector<double>& xs, const std::vector<double>& ys,
+                  const std::vector<double>& sigmas, const std::string& out)
+{
+    if (opts.str("kind") != "length")
+        throw UsageError("--kind: the segment grid measures 'length' (got '" + opts.str("kind") + "')");
+    const std::vector<double> lengths = parseRangeOrList(opts.str("length"), "--length");
+    std::vector<cv::Vec3d> dirs;
+    for (const std::string& o : split(opts.str("orientation"), ','))
+    {
+        if (o == "x") dirs.push_back(cv::Vec3d(1, 0, 0));
+        else if (o == "y") dirs.push_back(cv::Vec3d(0, 1, 0));
+        else if (o == "z") dirs.push_back(cv::Vec3d(0, 0, 1));
+        else throw UsageError("--orientation: '" + o + "' is not one of x, y, z");
+    }
+    for (double l : lengths)
+        if (!(l > 0))
+            throw UsageError("--length: every value must be positive");
+    const double probability = probabilityOption(opts);
+    for (const std::string& m : methods)
+        makeMeasurementPropagator(m, opts, probability);  // reject bad parameters before the sweep starts
+    const cv::Ptr<Measurement> length = SegmentLength::create();
+
+    std::vector<std::string> columns = {"x", "y", "z", "sigma_p", "length", "ux", "uy", "uz"};
+    for (const std::string& m : methods)
+        for (const std::string& c : segmentColumns(m))
+            columns.push_back(c);
+    std::vector<std::vector<double>> rows;
+    std::vector<std::string> status;
+    const bool tty = isatty(2);
+    const size_t total = zs.size() * xs.size() * ys.size() * lengths.size() * dirs.size() * std::max<size_t>(1, sigmas.size());
+    size_t cell = 0;
+    for (double z : zs)
+        for (double y : ys)
+            for (double x : xs)
+                for (double l : lengths)
+                    for (const cv::Vec3d& u : dirs)
+                        for (size_t si = 0; si < std::max<size_t>(1, sigmas.size()); ++si, ++cell)
+                        {
+                            if (tty)
+                                std::cerr << "\rsweep: cell " << cell + 1 << "/" << total << std::flush;
+                            const double sigmaP = sigmas.empty() ? 0.0 : sigmas[si];
+                            const InputErrors errors = inputErrors(opts, calib, sigmaP);
+                            const cv::Vec3d c(x, y, z), a = c - 0.5 * l * u, b = c + 0.5 * l * u;
+                            std::vector<double> row = {x, y, z, std::sqrt(errors.imagePointCov.at<double>(0, 0)), l,
+                                                       u[0], u[1], u[2]};
+                            int st = STATUS_OK;
+                            cv::Mat P(2, 2 * calib.model->numViews(), CV_64F);
+                            for (int j = 0; j < 2 && st == STATUS_OK; ++j)
+                                for (int v = 0; v < calib.model->numViews() && st == STATUS_OK; ++v)
+                                {
+                                    cv::Vec2d q;
+                                    st = calib.model->projectPoint(v, j == 0 ? a : b, q);
+                                    if (st == STATUS_OK && !calib.model->isInImage(v, cv::Point2d(q[0], q[1])))
+                                        st = STATUS_OUTSIDE_IMAGE;
+                                    P.at<double>(j, 2 * v) = q[0];
+                                    P.at<double>(j, 2 * v + 1) = q[1];
+                                }
+                            const cv::Mat truePoints = (cv::Mat_<double>(2, 3) << a[0], a[1], a[2], b[0], b[1], b[2]);
+                            const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, errors.imagePointCov);
+                            for (const std::string& m : methods)
+                            {
+                                MeasurementUncertainty r;
+                                r.status = st;
+                                r.analysis = ANALYSIS_MOMENTS;
+                                if (st == STATUS_OK)
+                                    r = makeMeasurementPropagator(m, opts, probability)
+                                            ->estimate(tri, length, P, errors, truePoints);
+                                if (st == STATUS_OK && r.status != STATUS_OK)
+                                    st = r.status;
+                                appendSegmentResult(r, m == "montecarlo", row);
+                            }
+                            rows.push_back(row);
+                            status.push_back(st >= 100 ? measurementStatusName(st) : statusName(st));
+                        }
+    if (tty)
+        std::cerr << "\r\033[K" << std::flush;
+    writeTable(out, "cells", columns, rows, status);
+    return 0;
+}
+
 }  // namespace
 
 int cmdSweep(int argc, char** argv)
 {
     std::vector<OptionSpec> specs = {
         {"calib", "C", "paper-rig", false, kCalibHelp},
-        {"grid", "KIND", "points", false, "points: a grid of world points (z, x or x-frac, y, sigma-p)"},
+        {"grid", "KIND", "points", false,
+         "points: a grid of world points (z, x or x-frac, y, sigma-p); segments: a grid of segments centred at "
+         "(x, y, z) (length, orientation, sigma-p), measured with --kind length"},
+        {"kind", "K", "length", false, "segments: the measurement (length)"},
+        {"length", "LIST", "1", false, "segments: lengths, mm"},
+        {"orientation", "LIST", "x", false, "segments: directions, a list of x, y, z"},
         {"z", "RANGE", "", true, "depths, mm: start:stop:step or a list a,b,c"},
         {"x", "LIST", "", false, "x positions, mm (world frame); default: --x-frac"},
         {"x-frac", "LIST", "0", false,
          "x as a fraction of the half-width of the field all views see at each depth, from its centre (0 = centre, "
          "0.8 = near the edge)"},
         {"y", "LIST", "0", false, "y positions, mm"},
-        {"method", "M", "linear,unscented", false, "linear, unscented, montecarlo, a comma-separated list, or all"},
+        {"method", "M", "linear,unscented", false,
+         "linear, unscented, montecarlo (segments also interval-linear, interval-unscented, ellipsoid), a "
+         "comma-separated list, or all"},
         {"output", "OUT", "", true, "one row per grid cell: .csv, .yml, .json or .xml"}};
     for (const OptionSpec& s : errorOptionSpecs())
     {
@@ -83,16 +206,21 @@ int cmdSweep(int argc, char** argv)
         specs.push_back(t);
     }
     Options opts("sweep", "Evaluates the chosen methods over a grid of the working volume and writes one row per grid "
-                          "cell: the inputs, then per method the bias, sigma and covariance per axis (Monte Carlo adds "
+                          "cell: the inputs, then per method the bias, sigma and covariance per axis of a point, or the "
+                          "mean, bias, sigma and interval of a segment's length (Monte Carlo adds "
                           "standard errors, percentile bounds and the KS statistic; cell i uses the seed --seed + i).",
                  specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
     const std::string out = opts.str("output");
     outputFormat(out);
-    if (opts.str("grid") != "points")
-        throw UsageError("--grid: '" + opts.str("grid") + "' is not one of points");
-    const std::vector<std::string> methods = methodList(opts, {"linear", "unscented", "montecarlo", "all"});
+    const std::string grid = opts.str("grid");
+    if (grid != "points" && grid != "segments")
+        throw UsageError("--grid: '" + grid + "' is not one of points, segments");
+    const std::vector<std::string> methods =
+        grid == "points" ? methodList(opts, {"linear", "unscented", "montecarlo", "all"})
+                         : methodList(opts, {"linear", "unscented", "montecarlo", "interval-linear", "interval-unscented",
+                                             "ellipsoid", "all"});
     const std::vector<double> zs = parseRangeOrList(opts.str("z"), "--z"), ys = parseRangeOrList(opts.str("y"), "--y");
     const bool absoluteX = opts.has("x") && !opts.str("x").empty();
     const std::vector<double> xs = parseRangeOrList(absoluteX ? opts.str("x") : opts.str("x-frac"), absoluteX ? "--x" : "--x-frac");
@@ -104,6 +232,12 @@ int cmdSweep(int argc, char** argv)
         for (double s : sigmas)
             if (!(s > 0))
                 throw UsageError("--sigma-p: every value must be positive");
+    }
+    if (grid == "segments")
+    {
+        if (!absoluteX && opts.str("x-frac") != "0")
+            throw UsageError("--x-frac: the segment grid takes absolute --x positions");
+        return sweepSegments(opts, calib, methods, zs, absoluteX ? xs : std::vector<double>{0.0}, ys, sigmas, out);
     }
     for (const std::string& m : methods)
         makePropagator(m, opts);  // reject bad method parameters before the sweep starts

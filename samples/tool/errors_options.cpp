@@ -105,6 +105,25 @@ cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options
     throw UsageError("unknown method '" + method + "'");
 }
 
+cv::Ptr<MeasurementPropagator> makeMeasurementPropagator(const std::string& method, const Options& opts,
+                                                         double probability)
+{
+    MeasurementPropagator::Params p;
+    p.probability = probability;
+    std::string base = method;
+    if (method == "interval-linear" || method == "interval-unscented")
+    {
+        p.analysis = ANALYSIS_INTERVAL;
+        base = method.substr(9);  // "linear" or "unscented"
+    }
+    else if (method == "ellipsoid")
+    {
+        p.analysis = ANALYSIS_ELLIPSOID;
+        base = "unscented";
+    }
+    return MeasurementPropagator::create(makePropagator(base, opts), p);
+}
+
 std::vector<std::string> methodList(const Options& opts, const std::vector<std::string>& allowed)
 {
     const std::string m = opts.str("method");

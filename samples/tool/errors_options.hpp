@@ -28,6 +28,12 @@ Carlo propagator keeps its samples when keepSamples. */
 cv::Ptr<cv::stereo_uncertainty::ErrorPropagator> makePropagator(const std::string& method, const Options& opts,
                                                                bool keepSamples = false);
 
+/** A measurement propagator for a method name of `measure`/`sweep`: linear, unscented, montecarlo (moments),
+interval-linear, interval-unscented (the paper's interval analysis), ellipsoid (the exact range over the UT's
+confidence ellipsoid), with the options' parameters and probability P. */
+cv::Ptr<cv::stereo_uncertainty::MeasurementPropagator> makeMeasurementPropagator(const std::string& method,
+                                                                               const Options& opts, double probability);
+
 //! --method: the listed method names ("all" = linear, unscented, montecarlo); `allowed` are the accepted names.
 std::vector<std::string> methodList(const Options& opts, const std::vector<std::string>& allowed);
 

@@ -1,0 +1,27 @@
+# sweep: one row per grid cell, for points and for segments, on both built-in systems; bad grids are errors.
+source "$(dirname "$0")/lib_e2e.sh"
+
+"$TOOL" sweep --z 1000:3000:1000 --x-frac 0,0.8 --sigma-p 0.5,1 --method all --samples 2000 --output "$WORK/points.csv"
+python3 - "$WORK/points.csv" <<'PY' && pass "points grid: 12 rows, ok, methods agree" || fail "points grid"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 3 * 2 * 2, len(rows)
+for r in rows:
+    assert r["status"] == "ok", r["status"]
+    # 2000 samples: MC sigma s.e. 1.6%; linearization within 1% + 5 s.e.
+    assert abs(float(r["linear_sigma_z"]) / float(r["montecarlo_sigma_z"]) - 1) < 0.09, r
+PY
+"$TOOL" sweep --grid segments --calib paper-endoscope --z=10,25 --orientation x,z --length 1 --sigma-p 0.3 \
+  --method linear,unscented,interval-unscented --output "$WORK/segments.csv"
+python3 - "$WORK/segments.csv" <<'PY' && pass "segment grid: 4 rows, interval contains the UT mean" || fail "segment grid"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 4, len(rows)
+for r in rows:
+    assert r["status"] == "ok", r["status"]
+    assert float(r["interval_unscented_lower"]) <= float(r["unscented_mean"]) <= float(r["interval_unscented_upper"]), r
+PY
+expect_error "unknown grid" "--grid" "$TOOL" sweep --grid cubes --z 1000 --output "$WORK/out.csv"
+expect_error "bad range" "--z" "$TOOL" sweep --z 3000:1000:100 --output "$WORK/out.csv"
+expect_error "segment method on points" "--method" "$TOOL" sweep --z 1000 --method ellipsoid --output "$WORK/out.csv"
+finish

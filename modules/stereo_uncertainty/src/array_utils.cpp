@@ -147,6 +147,19 @@ Mat squareRoot(const Mat& S)
     return L;
 }
 
+Mat stackStereoImagePoints(InputArray imagePoints1, InputArray imagePoints2)
+{
+    const Mat p1 = toPointMatrix(imagePoints1, 2, "imagePoints1");
+    const Mat p2 = toPointMatrix(imagePoints2, 2, "imagePoints2");
+    if (p1.rows != p2.rows)
+        CV_Error(Error::StsBadSize, format("imagePoints1 and imagePoints2 must have the same number of points, got %d and %d",
+                                           p1.rows, p2.rows));
+    Mat stacked(p1.rows, 4, CV_64F);
+    if (p1.rows > 0)
+        hconcat(p1, p2, stacked);
+    return stacked;
+}
+
 Mat whitener(const Mat& S)
 {
     const int n = S.rows;

@@ -41,6 +41,11 @@ variance. If that block is only semi-definite (perfect correlation), the Cholesk
 square root from its eigen-decomposition. */
 Mat squareRoot(const Mat& S);
 
+/** The two-camera free functions' imagePoints1 and imagePoints2 (N points each, any toPointMatrix() form) as
+one N x 4 CV_64F matrix of stacked image points (u1, v1, u2, v2); throws StsBadSize naming them when their
+counts differ. */
+Mat stackStereoImagePoints(InputArray imagePoints1, InputArray imagePoints2);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

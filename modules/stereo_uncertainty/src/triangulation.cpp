@@ -199,14 +199,7 @@ void triangulateStereoPoints(InputArray cameraMatrix1, InputArray distCoeffs1, I
 {
     const Ptr<PinholeRigModel> rig = PinholeRigModel::create(cameraMatrix1, distCoeffs1, cameraMatrix2, distCoeffs2,
                                                              Size(), R, T);
-    const Mat p1 = detail::toPointMatrix(imagePoints1, 2, "imagePoints1");
-    const Mat p2 = detail::toPointMatrix(imagePoints2, 2, "imagePoints2");
-    if (p1.rows != p2.rows)
-        CV_Error(Error::StsBadSize, format("imagePoints1 and imagePoints2 must have the same number of points, got %d and %d",
-                                           p1.rows, p2.rows));
-    Mat stacked(p1.rows, 4, CV_64F);
-    if (p1.rows > 0)
-        hconcat(p1, p2, stacked);
+    const Mat stacked = detail::stackStereoImagePoints(imagePoints1, imagePoints2);
     triangulatePoints(rig, stacked, points3d, status, imagePointCov, COST_REPROJECTION);
 }
 

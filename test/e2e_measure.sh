@@ -54,6 +54,17 @@ lo, hi = mc["interval"]
 assert hi - mc["mean"] > 2 * (mc["mean"] - lo), mc["interval"]
 PY
 
+# The same at z = 32.5 mm, where the ellipsoid's upper bound used to be NaN (0/0 in the secular equation's hard
+# case), written as ".Nan": the file must be strict JSON (no NaN or Infinity literal either) and pass the checks.
+"$TOOL" measure --calib paper-endoscope --kind length "--points=-0.5,0,32.5;0.5,0,32.5" --sigma-p 0.3 --samples 20000 \
+  --output "$WORK/endo32.json" >"$WORK/endo32.txt"
+python3 -c "
+import json, sys
+def reject(c): raise ValueError('non-finite literal ' + c)
+json.load(open(sys.argv[1]), parse_constant=reject)" "$WORK/endo32.json" \
+  && check_json "$WORK/endo32.json" 1 && pass "paper-endoscope x-segment at z = 32.5: strict JSON" \
+  || fail "paper-endoscope x-segment at z = 32.5: $(cat "$WORK/endo32.txt")"
+
 # A 100 mm z-segment on the rig, "--points value" with a leading '-', YAML output.
 "$TOOL" measure --kind length --points "0,0,950;0,0,1050" --sigma-p 1 --samples 20000 --output "$WORK/rig.json" >/dev/null
 check_json "$WORK/rig.json" 100 && pass "paper-rig z-segment" || fail "paper-rig z-segment"

@@ -4,6 +4,7 @@
 // `measure`: the predicted error of a geometric measurement r of M points (section 2 of the paper, for
 // measurements; section 3, "segment length"). The true points are projected into every view; each method then
 // estimates r's bias, standard deviation and confidence interval.
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
@@ -57,6 +58,31 @@ struct MethodRun
 };
 
 std::vector<double> pair(double a, double b) { return {a, b}; }
+
+/** The status written for a method: STATUS_OK only when every number written for it is finite. The library
+already reports a non-finite result as MEASUREMENT_NOT_FINITE; this keeps NaN out of the file regardless
+(cv::FileStorage writes ".Nan", which is not JSON). */
+int writtenStatus(const MeasurementUncertainty& u)
+{
+    if (u.status != STATUS_OK)
+        return u.status;
+    std::vector<double> v = {u.interval.lower, u.interval.upper};
+    if (u.analysis == ANALYSIS_MOMENTS)
+        v.insert(v.end(), {u.mean, u.bias, u.sigma});
+    else
+        v.push_back(u.regionQuantile);
+    if (u.method == METHOD_MONTE_CARLO && u.analysis == ANALYSIS_MOMENTS)
+    {
+        v.insert(v.end(), {u.shortestInterval.lower, u.shortestInterval.upper, u.stderrLower, u.stderrUpper,
+                           u.stderrShortestLower, u.stderrShortestUpper, u.stderrMean, u.stderrSigma, u.skewness,
+                           u.stderrSkewness});
+        v.insert(v.end(), u.histogramEdges.begin<double>(), u.histogramEdges.end<double>());
+    }
+    for (double x : v)
+        if (!std::isfinite(x))
+            return MEASUREMENT_NOT_FINITE;
+    return STATUS_OK;
+}
 
 }  // namespace
 
@@ -131,8 +157,9 @@ int cmdMeasure(int argc, char** argv)
         {
             const MeasurementUncertainty& u = r.u;
             fs << r.name << "{";
-            fs << "status" << measurementStatusName(u.status);
-            if (u.status == STATUS_OK)
+            const int status = writtenStatus(u);
+            fs << "status" << measurementStatusName(status);
+            if (status == STATUS_OK)
             {
                 if (u.analysis == ANALYSIS_MOMENTS)
                     fs << "mean" << u.mean << "bias" << u.bias << "sigma" << u.sigma;
@@ -167,8 +194,9 @@ int cmdMeasure(int argc, char** argv)
     for (const MethodRun& r : results)
     {
         const MeasurementUncertainty& u = r.u;
-        if (u.status != STATUS_OK)
-            std::cout << cv::format("%-19s %s\n", r.name.c_str(), measurementStatusName(u.status).c_str());
+        const int status = writtenStatus(u);
+        if (status != STATUS_OK)
+            std::cout << cv::format("%-19s %s\n", r.name.c_str(), measurementStatusName(status).c_str());
         else if (u.analysis == ANALYSIS_MOMENTS)
             std::cout << cv::format("%-19s %12.6g %12.6g %12.6g   %12.6g %12.6g\n", r.name.c_str(), u.mean, u.bias, u.sigma,
                                     u.interval.lower, u.interval.upper);

@@ -155,6 +155,28 @@ void checkParams(const MeasurementPropagator::Params& p)
         CV_Error(Error::StsOutOfRange, format("params.histogramBins must be >= 1, got %d", p.histogramBins));
 }
 
+/** Whether every number the result reports is finite (the region analyses: also the points' moments). An
+estimate with status OK and a NaN or infinite figure is a numerical failure, MEASUREMENT_NOT_FINITE: no method
+may report a non-finite number as valid (cv::FileStorage, for one, writes NaN as ".Nan", which is not JSON). */
+bool resultIsFinite(const MeasurementUncertainty& u)
+{
+    const double v[] = {u.mean, u.bias, u.sigma, u.interval.lower, u.interval.upper};
+    for (double x : v)
+        if (!std::isfinite(x))
+            return false;
+    if (u.analysis != ANALYSIS_MOMENTS)
+        return std::isfinite(u.regionQuantile) && cv::checkRange(u.points.mean) && cv::checkRange(u.points.covariance);
+    if (u.method != METHOD_MONTE_CARLO)
+        return true;
+    const double w[] = {u.stderrMean, u.stderrSigma, u.stderrLower, u.stderrUpper, u.shortestInterval.lower,
+                        u.shortestInterval.upper, u.stderrShortestLower, u.stderrShortestUpper, u.skewness,
+                        u.stderrSkewness};
+    for (double x : w)
+        if (!std::isfinite(x))
+            return false;
+    return cv::checkRange(u.histogramEdges) && cv::checkRange(u.samples);
+}
+
 String pointCountText(const Measurement& m)
 {
     return m.acceptsNumPoints(m.numPoints() + 1) ? format("%d or more", m.numPoints()) : format("%d", m.numPoints());
@@ -227,6 +249,8 @@ public:
             moments(prob, *meas, u);
         else
             region(prob, *meas, u);
+        if (u.status == STATUS_OK && !resultIsFinite(u))
+            u.status = MEASUREMENT_NOT_FINITE;
         return u;
     }
 
@@ -293,8 +317,19 @@ private:
         u.points.mean = mean.reshape(1, M).clone();
         u.points.bias = u.points.mean - prob.reference();
         u.points.covariance = cov;
+        if (!cv::checkRange(mean) || !cv::checkRange(cov))
+        {
+            u.status = MEASUREMENT_NOT_FINITE;
+            return;
+        }
 
         // Decorrelation (Jiang et al. 2016): Sigma_y = V diag(lambda) V^T, z = V^T (y - m) uncorrelated.
+        // Both regions are built from Sigma_y's positive part: eigenvalues at or below 1e-12 lambda_max are
+        // dropped. These are the directions without randomness (zero variance up to rounding) and, for a UT with
+        // negative centre weights (lambda < 0 in UnscentedPropagator), the negative eigenvalues of an estimate
+        // that is then indefinite: a confidence ellipsoid (y - m)^T Sigma^-1 (y - m) <= c exists only for a PSD
+        // Sigma, and Sigma_+ = V diag(max(lambda, 0)) V^T is the PSD matrix nearest to Sigma_y (in the Frobenius
+        // norm; Higham 1988). The region lies in the span of the kept eigenvectors; by default d counts them.
         Eigen::MatrixXd S(n, n);
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j)

@@ -62,31 +62,62 @@ void normRangeOverBall(const Eigen::Vector3d& a, const MatrixXd& D, double rho, 
     double sa2 = 0;  // sum s_i^2 alpha_i^2
     for (int i = 0; i < r; ++i)
         sa2 += s(i) * s(i) * alpha(i) * alpha(i);
-    const double rho2 = rho * rho, s1 = s(0) * s(0);
+    const double rho2 = rho * rho;
 
-    // ---- max: t_i = s_i alpha_i / (delta + s_1^2 - s_i^2), delta = mu - s_1^2 > 0 ----
+    // ---- max: on the sphere, t_i (mu - s_i^2) = s_i alpha_i with mu >= s_1^2 ----
+    // With delta = mu - s_1^2 >= 0 and the gaps g_i = s_1^2 - s_i^2 >= 0: t_i = s_i alpha_i / (delta + g_i). The
+    // gaps are formed once, as (s_1 - s_i)(s_1 + s_i): g_i = 0 exactly when s_i = s_1, and delta + g_i never
+    // cancels. (Written as delta + s_1^2 - s_i^2, a root delta far below the rounding of s_1^2 gave 0/0 = NaN for
+    // the top direction in the hard case: the symmetric x-segment, alpha_1 = 0, at z = 32.5 mm on the endoscope.)
+    // A term with alpha_i = 0 has t_i = 0 for every delta, also at delta = 0 where the quotient would be 0/0.
     {
-        double delta = 0;
-        if (sa2 > 0)
-        {
-            auto phi = [&](double d) {
-                double sum = 0;
-                for (int i = 0; i < r; ++i)
-                {
-                    const double q = s(i) * alpha(i) / (d + s1 - s(i) * s(i));
-                    sum += q * q;
-                }
-                return sum;
-            };
-            delta = decreasingRoot(phi, rho2, std::sqrt(sa2) / rho);
+        VectorXd gap(r);
+        for (int i = 0; i < r; ++i)
+            gap(i) = (s(0) - s(i)) * (s(0) + s(i));
+        auto tOf = [&](double d, int i) { return alpha(i) > 0 ? s(i) * alpha(i) / (d + gap(i)) : 0.0; };
+        // phi(delta) = |t(delta)|^2, decreasing on delta > 0. Without the top directions (gap 0), phi(0) is finite;
+        // an alpha_i > 0 with gap_i = 0 makes phi(0+) infinite: a root delta > 0 then always exists.
+        auto phi = [&](double d) {
+            double sum = 0;
             for (int i = 0; i < r; ++i)
-                t(i) = s(i) * alpha(i) / (delta + s1 - s(i) * s(i));
+            {
+                const double q = tOf(d, i);
+                sum += q * q;
+            }
+            return sum;
+        };
+        bool topAligned = false;  // a'_i != 0 for some i of the largest singular value
+        double phi0 = 0;          // phi(0) over the other directions
+        for (int i = 0; i < r; ++i)
+        {
+            if (gap(i) > 0)
+            {
+                const double q = tOf(0, i);
+                phi0 += q * q;
+            }
+            else if (alpha(i) > 0)
+                topAligned = true;
+        }
+        // phi(b) <= sum s_i^2 alpha_i^2 / b^2 = rho^2 brackets the root (b = 0 only when sa2 underflows).
+        const double bracket = std::sqrt(sa2) / rho;
+        if ((topAligned || phi0 > rho2) && bracket > 0)
+        {
+            const double delta = decreasingRoot(phi, rho2, bracket);
+            for (int i = 0; i < r; ++i)
+                t(i) = tOf(delta, i);
         }
         else
-            t.setZero();
-        // Hard case (alpha_1 = 0 and the regular root does not exist) or rounding: the remaining budget goes to
-        // the top singular direction, t_1 = sqrt(rho^2 - sum_{i>1} t_i^2), which only increases F since
-        // alpha_1, t_1 >= 0.
+        {
+            // Hard case (alpha_i = 0 on the top singular directions and phi(0) <= rho^2): mu = s_1^2, t_i from
+            // delta = 0 off the top directions, the remaining budget below along a top one.
+            for (int i = 0; i < r; ++i)
+                t(i) = gap(i) > 0 ? tOf(0, i) : 0.0;
+            const double n2 = t.squaredNorm();
+            if (n2 > rho2)  // only when sa2 underflowed: keep the point feasible
+                t *= std::sqrt(rho2 / n2);
+        }
+        // Hard case or rounding: the remaining budget goes to the top singular direction,
+        // t_1 = sqrt(rho^2 - sum_{i>1} t_i^2), which only increases F since alpha_1, t_1 >= 0.
         if (t.squaredNorm() < rho2)
         {
             double others = 0;
@@ -355,6 +386,8 @@ int measurementRangeOverBall(const Measurement& m, int M, const VectorXd& c, con
     std::vector<double> g0(3 * M);
     if (m.value(c.data(), M, r0) != MEASUREMENT_OK || m.gradient(c.data(), M, g0.data()) != MEASUREMENT_OK)
         return MEASUREMENT_DEGENERATE;
+    if (!std::isfinite(r0) || !c.allFinite() || !S.allFinite())
+        return MEASUREMENT_NOT_FINITE;
     lo = hi = r0;
     if (S.cols() == 0 || !(rho > 0))
         return MEASUREMENT_OK;
@@ -363,12 +396,15 @@ int measurementRangeOverBall(const Measurement& m, int M, const VectorXd& c, con
         const Eigen::Vector3d a = c.segment<3>(3) - c.segment<3>(0);
         const MatrixXd D = S.middleRows(3, 3) - S.topRows(3);
         normRangeOverBall(a, D, rho, lo, hi);
-        return MEASUREMENT_OK;
     }
-    const BallObjective fmax(m, M, c, S, 1.0), fmin(m, M, c, S, -1.0);
-    hi = std::max(r0, BallMaximizer(fmax, rho).run());
-    lo = std::min(r0, -BallMaximizer(fmin, rho).run());
-    return MEASUREMENT_OK;
+    else
+    {
+        // The maximizer records only finite values (BallObjective rejects the others) and starts at r0.
+        const BallObjective fmax(m, M, c, S, 1.0), fmin(m, M, c, S, -1.0);
+        hi = std::max(r0, BallMaximizer(fmax, rho).run());
+        lo = std::min(r0, -BallMaximizer(fmin, rho).run());
+    }
+    return std::isfinite(lo) && std::isfinite(hi) ? MEASUREMENT_OK : MEASUREMENT_NOT_FINITE;
 }
 
 }  // namespace detail

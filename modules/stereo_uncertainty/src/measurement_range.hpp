@@ -33,7 +33,8 @@ void normRangeOverBall(const Eigen::Vector3d& a, const Eigen::MatrixXd& D, doubl
 
 /** Min and max of r(center + S w) over |w| <= rho for any measurement (S is 3M x k): exact for SegmentLength,
 else the multi-start projected Newton method of ANALYSIS_ELLIPSOID. Returns a #MeasurementStatus
-(MEASUREMENT_DEGENERATE when r or its gradient is undefined at the centre). */
+(MEASUREMENT_DEGENERATE when r or its gradient is undefined at the centre; MEASUREMENT_NOT_FINITE when center,
+S, r(center) or a bound is not finite: lo and hi are then not valid). */
 int measurementRangeOverBall(const Measurement& measurement, int numPoints, const Eigen::VectorXd& center,
                              const Eigen::MatrixXd& S, double rho, double& lo, double& hi);
 

@@ -16,6 +16,7 @@ String measurementStatusName(int status)
     {
     case MEASUREMENT_DEGENERATE: return "degenerate";
     case MEASUREMENT_UNBOUNDED: return "unbounded";
+    case MEASUREMENT_NOT_FINITE: return "not_finite";
     default: return statusName(status);
     }
 }

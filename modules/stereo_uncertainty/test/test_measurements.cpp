@@ -471,6 +471,90 @@ TEST(StereoUncertainty_EllipsoidRange, genericOptimizerMatchesExactSegmentRange)
     }
 }
 
+TEST(StereoUncertainty_EllipsoidRange, xSegmentRangeIsFiniteAndBracketedFromTenToFortyMillimetres)
+{
+    // The paper's x-segment (1 mm, sigma_p = 0.3 px) on the endoscope every 2.5 mm from z = 10 to 40 mm, UT points.
+    // At 32.5 and 37.5 mm the top singular direction of D (the depth difference) had a'_1 = -0 exactly, and the
+    // secular equation's hard case divided 0/0: the upper bound was NaN with status ok. Every bound must now be
+    // finite, inside the UT + interval-analysis bound (the box contains the ellipsoid), and bracketed by what
+    // r = |a + D w| (a = m2 - m1, D = B W, B y = y2 - y1, W W^T = Sigma_y) guarantees:
+    // - lo <= r(m) (the centre is in the ball) and, r being convex, r(m) - rho sigma_c <= lo and
+    //   hi >= r(m) + rho sigma_c, sigma_c = |W^T grad r(m)| (the linear bound);
+    // - hi >= sqrt(r(m)^2 + rho^2 s_1^2), s_1^2 = lambda_max(B Sigma_y B^T) (the larger of w = -+ rho v_1, where
+    //   the hard case puts its maximum);
+    // - the UT's moments of r from the same sigma points (alpha = 1, beta = 0, kappa = 4: positive weights,
+    //   w_c = w_m): r(m) <= E_UT[r] (Jensen), and E_UT[r]^2 + sigma_UT^2 = E_UT[r^2] = r(m)^2 + tr(B Sigma_y B^T)
+    //   <= r(m)^2 + 3 s_1^2 <= hi^2 (rho^2 = chi2_6(0.9545) = 12.8 >= 3).
+    // All exact up to rounding: 1e-12 of hi (the bisection resolves the root to the last bit, the eigen- and
+    // singular-value decompositions are backward stable to ~1e-15).
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const InputErrors e = isotropic(0.3);
+    const Ptr<Triangulator> tri = Triangulator::create(endo, e.imagePointCov);
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
+    const Ptr<Measurement> seg = SegmentLength::create();
+    for (int step = 0; step <= 12; ++step)
+    {
+        const double z = 10 + 2.5 * step;
+        const std::vector<Vec3d> X = xSegment(z, 1);
+        const MeasurementUncertainty el = estimateWith(ut, ANALYSIS_ELLIPSOID, tri, seg, X, e);
+        const MeasurementUncertainty ia = estimateWith(ut, ANALYSIS_INTERVAL, tri, seg, X, e);
+        ASSERT_EQ(MEASUREMENT_OK, el.status) << "z = " << z;
+        ASSERT_EQ(MEASUREMENT_OK, ia.status) << "z = " << z;
+        const double lo = el.interval.lower, hi = el.interval.upper;
+        ASSERT_TRUE(std::isfinite(lo) && std::isfinite(hi)) << "z = " << z << ": [" << lo << ", " << hi << "]";
+        const double kRounding = 1e-12 * hi;
+        EXPECT_GE(lo, ia.interval.lower - kRounding) << "z = " << z;
+        EXPECT_LE(hi, ia.interval.upper + kRounding) << "z = " << z;
+
+        const Mat m = el.points.mean.reshape(1, 1), Sigma = el.points.covariance;  // 1 x 6, 6 x 6
+        Mat B = Mat::zeros(3, 6, CV_64F);
+        for (int a = 0; a < 3; ++a)
+        {
+            B.at<double>(a, a) = -1;
+            B.at<double>(a, 3 + a) = 1;
+        }
+        const Mat a = B * m.t(), BSB = B * Sigma * B.t();
+        const double rm = cv::norm(a);
+        Mat grad;
+        cv::hconcat(-a.t() / rm, a.t() / rm, grad);
+        const double sigmaC = std::sqrt(Mat(grad * Sigma * grad.t()).at<double>(0));
+        Mat ev;
+        cv::eigen(BSB, ev);
+        const double s1sq = ev.at<double>(0), rho = std::sqrt(el.regionQuantile);
+        EXPECT_LE(lo, rm + kRounding) << "z = " << z;
+        EXPECT_GE(lo, rm - rho * sigmaC - kRounding) << "z = " << z;
+        EXPECT_GE(hi, rm + rho * sigmaC - kRounding) << "z = " << z;
+        EXPECT_GE(hi, std::sqrt(rm * rm + rho * rho * s1sq) - kRounding) << "z = " << z;
+        EXPECT_LE(rm, el.mean + kRounding) << "z = " << z;
+        EXPECT_LE(std::hypot(el.mean, el.sigma), hi + kRounding) << "z = " << z;
+    }
+}
+
+TEST(StereoUncertainty_EllipsoidRange, hardCaseWithExactlyZeroTopComponentMatchesTheGenericOptimizer)
+{
+    // The failing configuration of the bug report: x-segment at z = 32.5 mm (and 37.5 mm, the other depth where
+    // a'_1 came out as exactly -0), where the upper bound was NaN. It must be the true maximum, not just finite:
+    // equal to the generic optimizer's on the same r (UserLength; 1e-9 relative as in
+    // genericOptimizerMatchesExactSegmentRange) and reached by sampled surface points (2e4 samples within 5% of
+    // the width, as in segmentRangeMatchesSampledExtremes).
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const InputErrors e = isotropic(0.3);
+    const Ptr<Triangulator> tri = Triangulator::create(endo, e.imagePointCov);
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
+    for (double z : {32.5, 37.5})
+    {
+        const std::vector<Vec3d> X = xSegment(z, 1);
+        const MeasurementUncertainty a = estimateWith(ut, ANALYSIS_ELLIPSOID, tri, SegmentLength::create(), X, e);
+        const MeasurementUncertainty b = estimateWith(ut, ANALYSIS_ELLIPSOID, tri, makePtr<UserLength>(), X, e);
+        ASSERT_EQ(MEASUREMENT_OK, a.status) << z;
+        ASSERT_EQ(MEASUREMENT_OK, b.status) << z;
+        ASSERT_TRUE(std::isfinite(a.interval.lower) && std::isfinite(a.interval.upper)) << z;
+        EXPECT_NEAR(a.interval.lower, b.interval.lower, 1e-9 * b.interval.upper) << z;
+        EXPECT_NEAR(a.interval.upper, b.interval.upper, 1e-9 * b.interval.upper) << z;
+        expectEllipsoidRangeIsTheRange(*SegmentLength::create(), 2, a, 20000, 0.05);
+    }
+}
+
 TEST(StereoUncertainty_EllipsoidRange, linearMeasurementGivesMeanPlusMinusZSigma)
 {
     // For a linear r the range over the chi2_1(P) ellipsoid (degreesOfFreedom = 1) is E[r] -+ z_P sigma_r
@@ -845,6 +929,42 @@ TEST(StereoUncertainty_MeasurementPropagator, monteCarloExtrasAreConsistent)
     // The bias is relative to the true value (T of the true image points without truePoints).
     EXPECT_NEAR(1.0, u.trueValue, 1e-8);
     EXPECT_NEAR(u.mean - u.trueValue, u.bias, 1e-15);
+}
+
+//! r = 1e300 (x2 - x1): finite everywhere, but its variance (~1e600 sigma_x^2) overflows to infinity.
+class HugeDifference CV_FINAL : public Measurement
+{
+public:
+    int numPoints() const CV_OVERRIDE { return 2; }
+    String kind() const CV_OVERRIDE { return "huge-difference"; }
+    int value(const double* x, int, double& r) const CV_OVERRIDE
+    {
+        r = 1e300 * (x[3] - x[0]);
+        return MEASUREMENT_OK;
+    }
+};
+
+TEST(StereoUncertainty_MeasurementPropagator, nonFiniteResultIsReportedAsNotFinite)
+{
+    // Every r(y) and its gradient are finite, yet the variance of r (~1e600 times that of x2 - x1) overflows to
+    // inf: no method may report that as STATUS_OK. Linearization and the UT, moments and both region analyses (which report r's moments
+    // too), give MEASUREMENT_NOT_FINITE; a normal r on the same points stays ok.
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const InputErrors e = isotropic(0.3);
+    const Ptr<Triangulator> tri = Triangulator::create(endo, e.imagePointCov);
+    const std::vector<Vec3d> X = xSegment(15, 1);
+    const Ptr<Measurement> huge = makePtr<HugeDifference>();
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                            Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+    {
+        for (int analysis : {ANALYSIS_MOMENTS, ANALYSIS_ELLIPSOID})
+        {
+            const MeasurementUncertainty u = estimateWith(prop, analysis, tri, huge, X, e);
+            EXPECT_EQ(MEASUREMENT_NOT_FINITE, u.status) << prop->getDefaultName() << " analysis " << analysis;
+            EXPECT_EQ(MEASUREMENT_OK, estimateWith(prop, analysis, tri, SegmentLength::create(), X, e).status);
+        }
+    }
+    EXPECT_EQ("not_finite", measurementStatusName(MEASUREMENT_NOT_FINITE));
 }
 
 TEST(StereoUncertainty_MeasurementPropagator, badInputNamesTheArgument)

@@ -27,11 +27,14 @@ enum MeasurementStatus
     MEASUREMENT_DEGENERATE = 100,
     /** Interval analysis: the region reaches a degenerate configuration where r's formula divides by an
     interval containing 0, so interval arithmetic gives no finite bound (the interval is (-inf, inf)). */
-    MEASUREMENT_UNBOUNDED = 101
+    MEASUREMENT_UNBOUNDED = 101,
+    /** A method's result (a moment or an interval bound) came out NaN or infinite although its inputs were
+    valid: a numerical failure, reported instead of the non-finite numbers (which are then not valid). */
+    MEASUREMENT_NOT_FINITE = 102
 };
 
-/** @brief Short lower-case name of a #MeasurementStatus or a #Status ("ok", "degenerate", "unbounded", or
-statusName() of a #Status). */
+/** @brief Short lower-case name of a #MeasurementStatus or a #Status ("ok", "degenerate", "unbounded",
+"not_finite", or statusName() of a #Status). */
 CV_EXPORTS_W String measurementStatusName(int status);
 
 /** @brief Interval arithmetic (Moore 1966), the tool of the interval analysis of @cite Gorevoy2018 (end of
@@ -310,7 +313,11 @@ enum MeasurementAnalysis
     multiplier shows that the extremum is interior (a fold of r, e.g. an angle reaching pi). This is a local method: the range found is inside the exact one, and equal to it
     unless r has a better local extremum that no start reaches (the unit tests compare it with the exact
     segment solution and with sampled surfaces). Never wider than ANALYSIS_INTERVAL with
-    REGION_CIRCUMSCRIBED_BOX (the box contains the ellipsoid). */
+    REGION_CIRCUMSCRIBED_BOX (the box contains the ellipsoid). Both region analyses use Sigma_y's positive
+    part: eigenvalues at or below 1e-12 lambda_max are dropped (directions without randomness, and the negative
+    eigenvalues of a UT estimate with negative centre weights, which is then indefinite and has no ellipsoid of
+    its own), i.e. the region of the nearest PSD matrix V diag(max(lambda, 0)) V^T; d defaults to the number of
+    kept eigenvalues. */
     ANALYSIS_ELLIPSOID = 2
 };
 
@@ -399,8 +406,9 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     CV_PROP_RW double sigma;      //!< standard deviation of r^
     CV_PROP_RW Interval interval; //!< the analysis' interval of probability P (see #MeasurementAnalysis)
     /** STATUS_OK, a #Status of the triangulation (of the nominal points, or of a sigma point), or a
-    #MeasurementStatus (r degenerate at the linearization or a sigma point; an unbounded interval). When not
-    STATUS_OK only trueValue, method and analysis are valid. */
+    #MeasurementStatus (r degenerate at the linearization or a sigma point; an unbounded interval; a result that
+    is not finite). When not STATUS_OK only trueValue, method and analysis are valid; with STATUS_OK every
+    number reported is finite. */
     CV_PROP_RW int status;
     CV_PROP_RW int method;        //!< the #PropagationMethod of the propagator
     CV_PROP_RW int analysis;      //!< the #MeasurementAnalysis

@@ -41,4 +41,12 @@ printf 'x,y,z\n0,0,-1000\n100,0,2000\n5000,0,1000\n' >"$WORK/bad.csv"
 "$TOOL" project --points "$WORK/bad.csv" --output "$WORK/bad_pix.csv"
 st=$(column_values "$WORK/bad_pix.csv" status | tr '\n' ' ')
 [ "$st" = "behind_view ok outside_image " ] && pass "per-row statuses: $st" || fail "per-row statuses: $st"
+# The same as JSON: valid JSON (no NaN literal), the failed row without its missing values.
+"$TOOL" project --points "$WORK/bad.csv" --output "$WORK/bad_pix.json"
+python3 - "$WORK/bad_pix.json" <<'PY' && pass "failed rows in valid JSON" || fail "failed rows in JSON"
+import json, sys
+rows = json.load(open(sys.argv[1]), parse_constant=lambda c: (_ for _ in ()).throw(ValueError(c)))["points"]
+assert rows[0] == {"status": "behind_view"}, rows[0]
+assert rows[1]["status"] == "ok" and "u1" in rows[1]
+PY
 finish

@@ -2,6 +2,7 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 #include "table_io.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -157,8 +158,11 @@ void writeTable(const std::string& path, const std::string& rootName, const std:
         for (size_t i = 0; i < rows.size(); ++i)
         {
             fs << "{";
+            // A failed row's missing values are left out: YAML/XML/JSON have no portable NaN (FileStorage
+            // would write ".Nan", which JSON readers reject), and the status says why they are missing.
             for (size_t c = 0; c < columns.size(); ++c)
-                fs << columns[c] << rows[i][c];
+                if (std::isfinite(rows[i][c]))
+                    fs << columns[c] << rows[i][c];
             fs << "status" << status[i] << "}";
         }
         fs << "]";

@@ -47,7 +47,7 @@ private:
 
 /** Writes a table of numeric columns plus a final "status" text column. CSV: a header and one line per row
 (numbers with 17 significant digits, "nan" for missing values). YAML/JSON/XML: a node `rootName` holding a
-sequence of maps {column: value, ..., status: "..."}. */
+sequence of maps {column: value, ..., status: "..."}, without the missing (non-finite) values. */
 void writeTable(const std::string& path, const std::string& rootName, const std::vector<std::string>& columns,
                 const std::vector<std::vector<double>>& rows, const std::vector<std::string>& status);
 

@@ -230,10 +230,11 @@ def segments_experiments(tool, out):
         krows = res[o][1]
         ds = max((max(f(r, "k%d_sigma" % k) for k in KAPPAS) - min(f(r, "k%d_sigma" % k) for k in KAPPAS)) /
                  f(r, "k4_sigma") for r in krows)
-        db = max(max(abs(f(r, "k%d_%s" % (k, b)) - f(r, "k4_%s" % b)) / f(r, "k4_%s" % b) for k in KAPPAS
-                     for b in ("lower", "upper")) for r in krows)
+        # Bound changes relative to the true length (1 mm): the z-segment's lower bound reaches 0 beyond ~20 mm.
+        db = max(max(abs(f(r, "k%d_%s" % (k, b)) - f(r, "k4_%s" % b)) for k in KAPPAS
+                     for b in ("lower", "upper")) for r in krows) / 1.0
         summary.append(("endoscope", "kappa 0..8: sigma_r changes up to 25%%, bounds < 0.2%% (%s)" % o,
-                        "sigma_r changes up to %.0f%%, interval bounds up to %.2f%%" % (100 * ds, 100 * db)))
+                        "sigma_r changes up to %.0f%%, interval bounds up to %.2f%% of r" % (100 * ds, 100 * db)))
     # The rig: 10 mm and 100 mm x-segments at 1, 2, 3 m, sigma_p = 1 px (not in the paper).
     rig_rows = []
     for length in (10, 100):

@@ -3,7 +3,8 @@
 #   ./run.sh          installs what is missing (Debian 12), builds, and runs the main job: the reproduction of the
 #                     paper's experiments on the built-in systems (tables on stdout, CSV + PNG in out/reproduction)
 #   ./run.sh test     installs what is missing, builds, and runs the whole standalone test suite (unit + end-to-end)
-#   ./run.sh figures  the reproduction, writing the figures into doc/figures (the committed ones)
+#   ./run.sh figures  the reproduction, writing the figures into doc/figures and the table into README.md
+#                     (the committed ones)
 # The build goes to ./build (the tool is build/bin/stereo_uncertainty). Set SU_JOBS to change the parallelism.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -41,6 +42,7 @@ case "${1:-main}" in
   figures)
     /usr/bin/python3 samples/reproduce/reproduce.py --tool build/bin/stereo_uncertainty --out out/reproduction \
       --figures doc/figures
+    /usr/bin/python3 samples/reproduce/readme_table.py write README.md out/reproduction/summary.json
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"${SU_JOBS:-$(nproc)}"

@@ -822,28 +822,6 @@ TEST(StereoUncertainty_MeasurementPropagator, angleAgreesWithMonteCarlo)
 
 // ---- calibration error: the stacked problem -----------------------------------------------------------
 
-//! 0.1% on focal lengths, 0.5 px on principal points, 1e-3 on k1, 0.1 mrad and 0.1 mm on camera 2's pose.
-Mat rigCalibrationCov(const ImageFormationModel& rig)
-{
-    const std::vector<String> names = rig.paramNames();
-    Mat k;
-    rig.getParams(k);
-    Mat cov = Mat::zeros((int)names.size(), (int)names.size(), CV_64F);
-    for (int i = 0; i < (int)names.size(); ++i)
-    {
-        const std::string nm = names[i], field = nm.substr(nm.find('.') + 1);
-        const bool second = nm.compare(0, 6, "view1.") == 0;
-        double sd = 0;
-        if (field == "fx" || field == "fy") sd = 1e-3 * k.at<double>(i);
-        else if (field == "cx" || field == "cy") sd = 0.5;
-        else if (field == "k1") sd = 1e-3;
-        else if (second && (field == "rx" || field == "ry" || field == "rz")) sd = 1e-4;
-        else if (second && (field == "tx" || field == "ty" || field == "tz")) sd = 0.1;
-        cov.at<double>(i, i) = sd * sd;
-    }
-    return cov;
-}
-
 TEST(StereoUncertainty_MeasurementPropagator, calibrationErrorCorrelatesTheEndPoints)
 {
     // A 100 mm z-segment on paper-rig with calibration error: the end points' depth errors are positively
@@ -854,7 +832,7 @@ TEST(StereoUncertainty_MeasurementPropagator, calibrationErrorCorrelatesTheEndPo
     // 2.459 and 9.675: 0.6% and 0.7%, within 1 s.e.), the independent value more than 10% above it.
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
     InputErrors e = isotropic(1.0);
-    e.paramCov = rigCalibrationCov(*rig);
+    e.paramCov = su_test::rigCalibrationCov(*rig);
     const Ptr<Triangulator> tri = Triangulator::create(rig, e.imagePointCov);
     const Ptr<Measurement> seg = SegmentLength::create();
     for (double z : {1000.0, 2000.0})

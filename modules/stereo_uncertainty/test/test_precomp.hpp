@@ -94,6 +94,30 @@ inline ::testing::AssertionResult jacobianNear(const cv::Mat& analytic, const cv
     return ::testing::AssertionSuccess();
 }
 
+/** A realistic calibration covariance Sigma_k of a two-view PinholeRigModel (the issue's example): standard
+deviations of 0.1% on the focal lengths, 0.5 px on the principal points, 1e-3 on k1, and 0.1 mrad on the
+rotation and 0.1 mm on the translation of camera 2 (view 0's pose is the world frame); diagonal. */
+inline cv::Mat rigCalibrationCov(const cv::stereo_uncertainty::ImageFormationModel& rig)
+{
+    const std::vector<cv::String> names = rig.paramNames();
+    cv::Mat k;
+    rig.getParams(k);
+    cv::Mat cov = cv::Mat::zeros((int)names.size(), (int)names.size(), CV_64F);
+    for (int i = 0; i < (int)names.size(); ++i)
+    {
+        const std::string name = names[i], field = name.substr(name.find('.') + 1);
+        const bool second = name.compare(0, 6, "view1.") == 0;
+        double sd = 0;
+        if (field == "fx" || field == "fy") sd = 1e-3 * k.at<double>(i);
+        else if (field == "cx" || field == "cy") sd = 0.5;
+        else if (field == "k1") sd = 1e-3;
+        else if (second && (field == "rx" || field == "ry" || field == "rz")) sd = 1e-4;
+        else if (second && (field == "tx" || field == "ty" || field == "tz")) sd = 0.1;
+        cov.at<double>(i, i) = sd * sd;
+    }
+    return cov;
+}
+
 }  // namespace su_test
 }  // namespace opencv_test
 

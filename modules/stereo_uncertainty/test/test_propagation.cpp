@@ -347,30 +347,6 @@ TEST(StereoUncertainty_Propagation, endoscopeFirstOrderSigmaZMatchesSpec)
     }
 }
 
-//! A realistic calibration covariance of the paper rig: 0.1% on focal lengths, 0.5 px on principal points,
-//! 1e-3 on k1, 0.1 mrad on the rotation and 0.1 mm on the translation of camera 2.
-Mat rigCalibrationCov(const ImageFormationModel& rig)
-{
-    const std::vector<String> names = rig.paramNames();
-    Mat k;
-    rig.getParams(k);
-    Mat cov = Mat::zeros((int)names.size(), (int)names.size(), CV_64F);
-    for (int i = 0; i < (int)names.size(); ++i)
-    {
-        const std::string n = names[i];
-        const std::string field = n.substr(n.find('.') + 1);
-        const bool second = n.compare(0, 6, "view1.") == 0;
-        double sd = 0;
-        if (field == "fx" || field == "fy") sd = 1e-3 * k.at<double>(i);
-        else if (field == "cx" || field == "cy") sd = 0.5;
-        else if (field == "k1") sd = 1e-3;
-        else if (second && (field == "rx" || field == "ry" || field == "rz")) sd = 1e-4;
-        else if (second && (field == "tx" || field == "ty" || field == "tz")) sd = 0.1;
-        cov.at<double>(i, i) = sd * sd;
-    }
-    return cov;
-}
-
 TEST(StereoUncertainty_Propagation, calibrationErrorAgreesWithMonteCarloAndCorrelatesPoints)
 {
     // Two points measured with the same (uncertain) calibration: all methods within 2% of MC on every sigma,
@@ -378,7 +354,7 @@ TEST(StereoUncertainty_Propagation, calibrationErrorAgreesWithMonteCarloAndCorre
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
     InputErrors errors;
     errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(1.0));
-    errors.paramCov = rigCalibrationCov(*rig);
+    errors.paramCov = su_test::rigCalibrationCov(*rig);
     const Ptr<Triangulator> tri = Triangulator::create(rig, errors.imagePointCov);
     const Vec3d X1(0, 0, 2000), X2(300, 100, 2500);
     Mat P;
@@ -629,7 +605,7 @@ TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
     const Mat p = imagePointsOf(*rig, Vec3d(20, 30, 1500));
     std::vector<Point2d> p1 = {Point2d(p.at<double>(0), p.at<double>(1))}, p2 = {Point2d(p.at<double>(2), p.at<double>(3))};
     Mat X, C, S;
-    const Mat covK = rigCalibrationCov(*rig);
+    const Mat covK = su_test::rigCalibrationCov(*rig);
     estimateStereoPointUncertainty(rig->cameraMatrix(0), rig->distCoeffs(0), rig->cameraMatrix(1), rig->distCoeffs(1), R, t,
                                    p1, p2, Mat(1, 1, CV_64F, Scalar(0.25)), covK, X, C, S);
     ASSERT_EQ(STATUS_OK, S.at<int>(0));

@@ -285,6 +285,23 @@ int PointSetProblem::linearize(Mat& A, Mat& B) const
 
 // ---- Monte Carlo --------------------------------------------------------------------------------------
 
+/** out = mean + L x for a square L (no temporaries: this runs once per Monte Carlo sample). L is the Cholesky
+factor in the usual case but may be full (the eigen fallback of squareRoot), so every column is used. */
+static void lowerTriangularAffine(const Mat& mean, const Mat& L, const Mat& x, Mat& out)
+{
+    const int n = L.rows;
+    out.create(n, 1, CV_64F);
+    const double* xv = x.ptr<double>();
+    for (int i = 0; i < n; ++i)
+    {
+        const double* l = L.ptr<double>(i);
+        double acc = mean.at<double>(i);
+        for (int j = 0; j < n; ++j)
+            acc += l[j] * xv[j];
+        out.at<double>(i) = acc;
+    }
+}
+
 //! SplitMix64: well-separated states for the per-block generators from (seed, block).
 static uint64 mixSeed(uint64 seed, uint64 block)
 {
@@ -331,9 +348,9 @@ void MonteCarloSampler::draw(int first, int count, const VectorFunction& g, Mat&
                     xk.at<double>(a) = rng.gaussian(1.0);
                 if (s < first)
                     continue;
-                p = prob_.meanP() + Lp * xp;
+                lowerTriangularAffine(prob_.meanP(), Lp, xp, p);
                 if (xk.rows > 0)
-                    k = prob_.meanKActive() + Lk * xk;
+                    lowerTriangularAffine(prob_.meanKActive(), Lk, xk, k);
                 ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK && g.value(y.data(), Y.ptr<double>(s - first));
             }
         }
@@ -430,18 +447,31 @@ void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double prob
     for (int i = 0, r = 0; i < Y.rows; ++i)
         if (ok[i])
             Y.row(i).copyTo(Yok.row(r++));
-    // Two passes, in sample order: deterministic for a given seed.
+    // Two passes, in sample order: deterministic for a given seed. Plain loops: n is up to 10^6-10^7.
     Mat mean = Mat::zeros(1, d, CV_64F);
-    for (int i = 0; i < n; ++i)
-        mean += Yok.row(i);
-    mean /= n;
-    Mat C = Mat::zeros(d, d, CV_64F), m4 = Mat::zeros(1, d, CV_64F);
+    double* mu = mean.ptr<double>();
     for (int i = 0; i < n; ++i)
     {
-        const Mat e = Yok.row(i) - mean;
-        C += e.t() * e;
+        const double* y = Yok.ptr<double>(i);
         for (int c = 0; c < d; ++c)
-            m4.at<double>(c) += std::pow(e.at<double>(c), 4);
+            mu[c] += y[c];
+    }
+    for (int c = 0; c < d; ++c)
+        mu[c] /= n;
+    Mat C = Mat::zeros(d, d, CV_64F), m4 = Mat::zeros(1, d, CV_64F);
+    std::vector<double> e(d);
+    for (int i = 0; i < n; ++i)
+    {
+        const double* y = Yok.ptr<double>(i);
+        for (int c = 0; c < d; ++c)
+            e[c] = y[c] - mu[c];
+        for (int a = 0; a < d; ++a)
+        {
+            double* row = C.ptr<double>(a);
+            for (int b = 0; b < d; ++b)
+                row[b] += e[a] * e[b];
+            m4.at<double>(a) += e[a] * e[a] * e[a] * e[a];
+        }
     }
     C /= (n - 1);
     m4 /= n;
@@ -474,8 +504,19 @@ void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double prob
         Mat d2(n, 1, CV_64F);
         for (int i = 0; i < n; ++i)
         {
-            const Mat e = Yok.row(i) - mean;
-            d2.at<double>(i) = Mat(e * Cinv * e.t()).at<double>(0);
+            const double* y = Yok.ptr<double>(i);
+            for (int c = 0; c < d; ++c)
+                e[c] = y[c] - mu[c];
+            double q = 0;
+            for (int a = 0; a < d; ++a)
+            {
+                const double* row = Cinv.ptr<double>(a);
+                double t = 0;
+                for (int b = 0; b < d; ++b)
+                    t += row[b] * e[b];
+                q += e[a] * t;
+            }
+            d2.at<double>(i) = q;
         }
         std::vector<double> sorted(d2.begin<double>(), d2.end<double>());
         std::sort(sorted.begin(), sorted.end());

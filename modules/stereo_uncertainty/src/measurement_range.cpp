@@ -324,19 +324,24 @@ private:
         double tau = tau0;
         for (int i = 0; i < tries; ++i, tau *= 0.5)
         {
-            const VectorXd wn = toSphere(w + tau * d);
-            double hn;
-            VectorXd gn;
-            if (f_.gradient(wn, hn, gn) && hn > h)
-            {
-                w = wn;
-                h = hn;
-                g = gn;
-                record(h);
+            if (acceptIfBetter(toSphere(w + tau * d), w, h, g))
                 return true;
-            }
         }
         return false;
+    }
+
+    //! Moves (w, h, g) to wn when h increases there (and records it); false otherwise.
+    bool acceptIfBetter(const VectorXd& wn, VectorXd& w, double& h, VectorXd& g)
+    {
+        double hn;
+        VectorXd gn;
+        if (!f_.gradient(wn, hn, gn) || !(hn > h))
+            return false;
+        w = wn;
+        h = hn;
+        g = gn;
+        record(h);
+        return true;
     }
 
     //! Projected gradient ascent inside the ball (for maxima at a non-smooth interior point, e.g. an angle of pi).
@@ -355,16 +360,7 @@ private:
                 VectorXd wn = w + tau * g;
                 if (wn.norm() > rho_)
                     wn = toSphere(wn);
-                double hn;
-                VectorXd gn;
-                if (f_.gradient(wn, hn, gn) && hn > h)
-                {
-                    w = wn;
-                    h = hn;
-                    g = gn;
-                    record(h);
-                    moved = true;
-                }
+                moved = acceptIfBetter(wn, w, h, g);
             }
             if (!moved)
                 break;

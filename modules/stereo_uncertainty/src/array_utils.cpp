@@ -7,9 +7,14 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-static String describe(const Mat& m)
+String describeMat(const Mat& m)
 {
-    return format("%dx%d with %d channel(s) of depth %s", m.rows, m.cols, m.channels(), depthToString(m.depth()));
+    if (m.empty())
+        return "an empty matrix";
+    String s = format("%dx%d %s", m.rows, m.cols, depthToString(m.depth()));
+    if (m.channels() > 1)
+        s += format("C%d", m.channels());
+    return s;
 }
 
 Mat toPointMatrix(InputArray points, int dims, const char* what)
@@ -18,7 +23,7 @@ Mat toPointMatrix(InputArray points, int dims, const char* what)
         return Mat(0, dims, CV_64F);
     Mat m = points.getMat();
     if (m.depth() != CV_32F && m.depth() != CV_64F)
-        CV_Error(Error::StsBadSize, format("%s must be CV_32F or CV_64F, got %s", what, describe(m).c_str()));
+        CV_Error(Error::StsBadSize, format("%s must be CV_32F or CV_64F, got %s", what, describeMat(m).c_str()));
     Mat out;
     if (m.channels() == 1 && m.cols == dims && m.dims == 2)
         m.convertTo(out, CV_64F);
@@ -26,7 +31,7 @@ Mat toPointMatrix(InputArray points, int dims, const char* what)
         m.reshape(1, (int)m.total()).convertTo(out, CV_64F);
     else
         CV_Error(Error::StsBadSize, format("%s must be an Nx%d 1-channel or Nx1/1xN %d-channel array, got %s",
-                                           what, dims, dims, describe(m).c_str()));
+                                           what, dims, dims, describeMat(m).c_str()));
     return out.isContinuous() ? out : out.clone();
 }
 
@@ -37,7 +42,7 @@ Mat toColumnVector(InputArray v, const char* what)
     Mat m = v.getMat();
     if (m.channels() != 1 || m.dims != 2 || (m.rows != 1 && m.cols != 1))
         CV_Error(Error::StsBadSize, format("%s must be a 1-channel row or column vector, got %s", what,
-                                           describe(m).c_str()));
+                                           describeMat(m).c_str()));
     Mat out;
     m.reshape(1, (int)m.total()).convertTo(out, CV_64F);
     return out;
@@ -51,7 +56,7 @@ Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
     Mat m = A.getMat();
     if (m.channels() != 1 || m.rows != n || m.cols != n)
         CV_Error(Error::StsBadArg, format("%s must be a symmetric positive %s %dx%d matrix, got %s", what,
-                                          definite ? "definite" : "semi-definite", n, n, describe(m).c_str()));
+                                          definite ? "definite" : "semi-definite", n, n, describeMat(m).c_str()));
     Mat c;
     m.convertTo(c, CV_64F);
     double scale = 0;
@@ -109,7 +114,7 @@ Mat expandImagePointCov(InputArray cov, int numViews, const char* what)
     if (m.channels() == 1 && m.rows == n && m.cols == n)
         return checkCovariance(m, n, what, true);
     CV_Error(Error::StsBadArg, format("%s must be empty, 1x1 (sigma_p^2), %dx2 (per-view 2x2 blocks) or %dx%d, got %s",
-                                      what, n, n, n, describe(m).c_str()));
+                                      what, n, n, n, describeMat(m).c_str()));
 }
 
 Mat squareRoot(const Mat& S)

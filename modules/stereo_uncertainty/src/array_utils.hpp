@@ -11,6 +11,9 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
+/** How every error message of the module describes a matrix: "3x3 CV_64F", "1x5 CV_32FC2", "an empty matrix". */
+String describeMat(const Mat& m);
+
 /** Converts an array of points to an N x dims CV_64F matrix (continuous). Accepts N x dims 1-channel,
 N x 1 / 1 x N dims-channel (e.g. vector<Point3d>), of depth CV_32F or CV_64F; an empty input gives 0 rows.
 Throws StsBadSize naming `what` otherwise. */

@@ -1,10 +1,12 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// Calibration files: the built-in models, the files of OpenCV's calibration samples (stereo_calib.cpp,
-// calibration.cpp) and the module's own format, read and written through cv::FileStorage.
+// Calibration files: the built-in models by name (builtin_models.cpp), the files of OpenCV's calibration
+// samples (stereo_calib.cpp, calibration.cpp) and the module's own format, read and written through
+// cv::FileStorage with the readers of persistence.hpp.
 #include "precomp.hpp"
 #include "array_utils.hpp"
+#include "persistence.hpp"
 
 #include <cctype>
 #include <cstdio>
@@ -19,36 +21,6 @@ namespace stereo_uncertainty {
 namespace {
 
 // ---- registries ------------------------------------------------------------------------------------
-
-Ptr<ImageFormationModel> createPaperRig()
-{
-    const double f = 25.0 / 0.006;  // 25 mm lens on 6 um pixels, px
-    const Matx33d A(f, 0, 800,
-                    0, f, 600,
-                    0, 0, 1);
-    const Matx<double, 1, 5> D(0.1, 0, 0, 0, 0);
-    const double a = 0.1;  // camera 2 turned about y toward camera 1, rad
-    const Matx33d R(std::cos(a), 0, std::sin(a),
-                    0, 1, 0,
-                    -std::sin(a), 0, std::cos(a));
-    const Vec3d T = -(R * Vec3d(200, 0, 0));  // camera 2 centred at (200, 0, 0) mm in camera-1 coordinates
-    return PinholeRigModel::create(A, D, A, D, Size(1600, 1200), R, T);
-}
-
-// The canonical prism endoscope of the specification (PrismModel::Geometry()).
-Ptr<ImageFormationModel> createPaperEndoscope() { return PrismModel::create(); }
-
-struct BuiltinModel
-{
-    const char* name;                    // accepted by builtinModel() and readCalibration()
-    Ptr<ImageFormationModel> (*create)();
-};
-
-const BuiltinModel kBuiltinModels[] = {
-    {"paper-rig", &createPaperRig},
-    {"paper-endoscope", &createPaperEndoscope},
-    // Further built-in models are added here.
-};
 
 template <class M> Ptr<ImageFormationModel> createEmpty() { return M::create(); }
 template <class M> bool isInstance(const ImageFormationModel& m) { return dynamic_cast<const M*>(&m) != 0; }
@@ -75,112 +47,29 @@ String joinNames(const T (&table)[n], const char* quote)
     return s;
 }
 
-// ---- reading nodes ---------------------------------------------------------------------------------
-
-CV_NORETURN void fail(int code, const String& file, const String& message)
+String joinNames(const std::vector<String>& names)
 {
-    CV_Error(code, file + ": " + message);
+    String s;
+    for (size_t i = 0; i < names.size(); ++i)
+        s += (i ? ", " : "") + names[i];
+    return s;
 }
+
+// ---- reading nodes (persistence.hpp: one set of readers, one error style) --------------------------
+
+using detail::describeMat;
+using detail::describeNode;
+using detail::fileError;
+using detail::isNumber;
+using detail::readFixedMatrix;
+using detail::readMatrix;
+using detail::readPositiveInt;
+using detail::readVector;
 
 // Rethrows a cv::Exception thrown by a callee with "<file>: " prefixed to its message.
 CV_NORETURN void rethrowWithFile(const cv::Exception& e, const String& file)
 {
     CV_Error(e.code, file + ": " + e.err);
-}
-
-String describeMat(const Mat& m)
-{
-    if (m.empty())
-        return "an empty matrix";
-    String s = format("%dx%d %s", m.rows, m.cols, depthToString(m.depth()));
-    if (m.channels() > 1)
-        s += format("C%d", m.channels());
-    return s;
-}
-
-String describeNode(const FileNode& n)
-{
-    if (n.isNone())
-        return "an empty node";
-    if (n.isInt())
-        return format("the integer %d", (int)n);
-    if (n.isReal())
-        return format("the number %g", (double)n);
-    if (n.isString())
-        return "the string \"" + (String)n + "\"";
-    if (n.isSeq())
-        return format("a sequence of %d element(s)", (int)n.size());
-    if (n.isMap())
-        return "a map that is not a matrix";
-    return "a node of an unknown kind";
-}
-
-bool isNumber(const FileNode& n) { return n.isInt() || n.isReal(); }
-
-/** A matrix node (cv::FileStorage's opencv-matrix, or a plain sequence of numbers read as a column) as a
-1-channel CV_64F matrix; throws "<file>: node '<name>' must be <expected>, got ..." otherwise. */
-Mat readMatrix(const String& file, const FileNode& n, const String& name, const String& expected)
-{
-    Mat m;
-    if (n.isMap() && !n["dt"].isNone() && !n["data"].isNone())
-    {
-        try
-        {
-            n >> m;
-        }
-        catch (const cv::Exception&)
-        {
-            fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got a malformed matrix");
-        }
-    }
-    else if (n.isSeq())
-    {
-        m.create((int)n.size(), 1, CV_64F);
-        int i = 0;
-        for (FileNodeIterator it = n.begin(); it != n.end(); ++it, ++i)
-        {
-            if (!isNumber(*it))
-                fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got a sequence whose "
-                     + format("element %d is ", i) + describeNode(*it));
-            m.at<double>(i) = (double)*it;
-        }
-    }
-    else
-        fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeNode(n));
-    if (m.empty())
-        return Mat(0, 0, CV_64F);
-    if (m.channels() != 1 || (m.depth() != CV_64F && m.depth() != CV_32F))
-        fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeMat(m));
-    Mat d;
-    m.convertTo(d, CV_64F);
-    for (int r = 0; r < d.rows; ++r)
-        for (int c = 0; c < d.cols; ++c)
-            if (!std::isfinite(d.at<double>(r, c)))
-                fail(Error::StsBadArg, file, format("node '%s' must be finite, entry (%d,%d) is %g", name.c_str(), r, c,
-                                                    d.at<double>(r, c)));
-    return d;
-}
-
-Mat readFixedMatrix(const String& file, const FileNode& n, const String& name, int rows, int cols)
-{
-    const String expected = format("a %dx%d CV_64F matrix", rows, cols);
-    Mat m = readMatrix(file, n, name, expected);
-    if (m.rows != rows || m.cols != cols)
-        fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeMat(m));
-    return m;
-}
-
-/** A vector node: a row or a column whose length is one of `lengths` (0 for an empty matrix, when listed),
-returned as a column. */
-Mat readVector(const String& file, const FileNode& n, const String& name, const std::vector<int>& lengths,
-               const String& expected)
-{
-    Mat m = readMatrix(file, n, name, expected);
-    const bool isVector = m.empty() || m.rows == 1 || m.cols == 1;
-    const int len = (int)m.total();
-    if (!isVector || std::find(lengths.begin(), lengths.end(), len) == lengths.end())
-        fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeMat(m));
-    return m.empty() ? Mat(0, 1, CV_64F) : m.reshape(1, len);
 }
 
 Mat readVector3(const String& file, const FileNode& n, const String& name)
@@ -200,12 +89,12 @@ Mat readCameraMatrix(const String& file, const FileNode& n, const String& name)
 {
     Mat A = readFixedMatrix(file, n, name, 3, 3);
     if (A.at<double>(1, 0) != 0 || A.at<double>(2, 0) != 0 || A.at<double>(2, 1) != 0 || A.at<double>(2, 2) != 1)
-        fail(Error::StsBadArg, file, format("node '%s' must be a camera matrix [fx s cx; 0 fy cy; 0 0 1], got last "
+        fileError(Error::StsBadArg, file, format("node '%s' must be a camera matrix [fx s cx; 0 fy cy; 0 0 1], got last "
                                             "rows [%g %g %g; %g %g %g]", name.c_str(),
                                             A.at<double>(1, 0), A.at<double>(1, 1), A.at<double>(1, 2),
                                             A.at<double>(2, 0), A.at<double>(2, 1), A.at<double>(2, 2)));
     if (!(A.at<double>(0, 0) > 0) || !(A.at<double>(1, 1) > 0))
-        fail(Error::StsBadArg, file, format("node '%s' must have positive focal lengths, got fx = %g, fy = %g",
+        fileError(Error::StsBadArg, file, format("node '%s' must have positive focal lengths, got fx = %g, fy = %g",
                                             name.c_str(), A.at<double>(0, 0), A.at<double>(1, 1)));
     return A;
 }
@@ -221,7 +110,7 @@ Mat readRotation(const String& file, const FileNode& n, const String& name)
         const double orthoErr = norm(m.t() * m - Mat::eye(3, 3, CV_64F), NORM_INF);
         const double det = determinant(m);
         if (!(orthoErr <= kRotationTol) || !(det > 0))
-            fail(Error::StsBadArg, file,
+            fileError(Error::StsBadArg, file,
                  format("node '%s' must be a rotation matrix (R^T R = I to 1e-6, det R > 0), got max |R^T R - I| = "
                         "%.3g and det R = %.9g", name.c_str(), orthoErr, det));
         return m;
@@ -230,14 +119,7 @@ Mat readRotation(const String& file, const FileNode& n, const String& name)
     {
         return m.reshape(1, 3);
     }
-    fail(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeMat(m));
-}
-
-int readPositiveInt(const String& file, const FileNode& n, const String& name)
-{
-    if (!n.isInt() || (int)n <= 0)
-        fail(Error::StsParseError, file, "node '" + name + "' must be a positive integer, got " + describeNode(n));
-    return (int)n;
+    fileError(Error::StsParseError, file, "node '" + name + "' must be " + expected + ", got " + describeMat(m));
 }
 
 // ---- files -----------------------------------------------------------------------------------------
@@ -273,24 +155,24 @@ public:
     {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(std::filesystem::path(file), ec))
-            fail(Error::StsObjectNotFound, file, "cannot open the file: it does not exist or is not a regular file");
+            fileError(Error::StsObjectNotFound, file, "cannot open the file: it does not exist or is not a regular file");
         try
         {
             const String text = readText(file);
             if (text.find_first_not_of(" \t\r\n") == String::npos)
-                fail(Error::StsParseError, file, "the file is empty");
+                fileError(Error::StsParseError, file, "the file is empty");
             const size_t start = yamlWithoutDirective(text);
             const int memoryYaml = FileStorage::READ | FileStorage::MEMORY | FileStorage::FORMAT_YAML;
             const bool opened = start != String::npos ? fs_.open("%YAML:1.0\n" + text.substr(start), memoryYaml)
                                                       : fs_.open(file, FileStorage::READ);
             if (!opened)
-                fail(Error::StsObjectNotFound, file, "cannot open the file for reading");
+                fileError(Error::StsObjectNotFound, file, "cannot open the file for reading");
         }
         catch (const cv::Exception& e)
         {
             if (e.err.compare(0, file.size() + 2, file + ": ") == 0)  // ours, already naming the file
                 throw;
-            fail(Error::StsParseError, file, "not a valid XML, YAML or JSON file (" + e.func + ": " + e.err + ")");
+            fileError(Error::StsParseError, file, "not a valid XML, YAML or JSON file (" + e.func + ": " + e.err + ")");
         }
     }
     const String& name() const { return file_; }
@@ -321,7 +203,7 @@ FoundNode findNode(const std::vector<const InputFile*>& files, size_t preferred,
     String hint;
     if (files.size() == 1 && (String(key) == "R" || String(key) == "T"))
         hint = "; a stereo_calib.cpp pair is read from \"intrinsics.yml,extrinsics.yml\"";
-    fail(Error::StsParseError, files[preferred]->name(),
+    fileError(Error::StsParseError, files[preferred]->name(),
          format("missing node '%s' (expected %s)", key, expected) + hint);
 }
 
@@ -348,7 +230,7 @@ Size readOptionalImageSize(const std::vector<const InputFile*>& files)
         const FoundNode s = findNode(files, 0, "imageSize", "");
         if (!s.node.isSeq() || s.node.size() != 2 || !s.node[0].isInt() || !s.node[1].isInt() ||
             (int)s.node[0] <= 0 || (int)s.node[1] <= 0)
-            fail(Error::StsParseError, s.file, "node 'imageSize' must be a sequence [width, height] of two positive "
+            fileError(Error::StsParseError, s.file, "node 'imageSize' must be a sequence [width, height] of two positive "
                                                "integers, got " + describeNode(s.node));
         return Size((int)s.node[0], (int)s.node[1]);
     }
@@ -418,11 +300,11 @@ const char* const kExtrinsicsStdNames[6] = {"rx", "ry", "rz", "tx", "ty", "tz"};
 void checkParamNames(const String& file, const FileNode& n, const std::vector<String>& names)
 {
     if (!n.isSeq() || n.size() != names.size())
-        fail(Error::StsParseError, file, format("node 'param_names' must be a sequence of the model's %d parameter "
+        fileError(Error::StsParseError, file, format("node 'param_names' must be a sequence of the model's %d parameter "
                                                 "names, got ", (int)names.size()) + describeNode(n));
     for (int i = 0; i < (int)names.size(); ++i)
         if (!n[i].isString() || (String)n[i] != names[i])
-            fail(Error::StsBadArg, file,
+            fileError(Error::StsBadArg, file,
                  format("node 'param_names' entry %d must be \"%s\" (the model's parameter %d), got ", i,
                         names[i].c_str(), i) + describeNode(n[i]));
 }
@@ -434,7 +316,7 @@ void addViewStdDeviations(const String& file, const FileNode& n, const char* nod
 {
     const int nv = model.numViews();
     if (!n.isSeq() || (int)n.size() != nv)
-        fail(Error::StsParseError, file, format("node '%s' must be a sequence of %d vectors (one per view) of %d "
+        fileError(Error::StsParseError, file, format("node '%s' must be a sequence of %d vectors (one per view) of %d "
                                                 "standard deviations, got ", node, nv, numEntries) + describeNode(n));
     for (int v = 0; v < nv; ++v)
     {
@@ -445,14 +327,14 @@ void addViewStdDeviations(const String& file, const FileNode& n, const char* nod
         {
             const double s = sd.at<double>(j);
             if (!(s >= 0))
-                fail(Error::StsBadArg, file, format("node '%s' entry %d (%s) must be a standard deviation >= 0, got %g",
+                fileError(Error::StsBadArg, file, format("node '%s' entry %d (%s) must be a standard deviation >= 0, got %g",
                                                     name.c_str(), j, entries[j], s));
             const String param = format("view%d.%s", v, entries[j]);
             const auto it = std::find(names.begin(), names.end(), param);
             if (it == names.end())
             {
                 if (s != 0)
-                    fail(Error::StsBadArg, file, format("node '%s' entry %d (%s) must be 0: the model has no parameter "
+                    fileError(Error::StsBadArg, file, format("node '%s' entry %d (%s) must be 0: the model has no parameter "
                                                         "'%s', got %g", name.c_str(), j, entries[j], param.c_str(), s));
                 continue;
             }
@@ -471,7 +353,7 @@ Mat readParamCovariance(const String& file, const FileNode& root, const ImageFor
     const bool hasStd = !root["calibration_std_deviations"].isNone();
     const bool hasViewStd = !root["intrinsics_std_deviations"].isNone() || !root["extrinsics_std_deviations"].isNone();
     if (hasCov + hasStd + hasViewStd > 1)
-        fail(Error::StsParseError, file, "nodes 'calibration_covariance', 'calibration_std_deviations' and "
+        fileError(Error::StsParseError, file, "nodes 'calibration_covariance', 'calibration_std_deviations' and "
                                          "'intrinsics_std_deviations'/'extrinsics_std_deviations' are mutually "
                                          "exclusive; give at most one of them");
     if (hasCov)
@@ -496,7 +378,7 @@ Mat readParamCovariance(const String& file, const FileNode& root, const ImageFor
         {
             const double s = sd.at<double>(j);
             if (!(s >= 0))
-                fail(Error::StsBadArg, file,
+                fileError(Error::StsBadArg, file,
                      format("node 'calibration_std_deviations' entry %d (%s) must be a standard deviation >= 0, "
                             "got %g", j, names[j].c_str(), s));
             variances[j] = s * s;
@@ -521,16 +403,16 @@ Mat readImagePointCovariance(const String& file, const FileNode& root, int numVi
     const int n = 2 * numViews;
     const FileNode sigma = root["image_point_sigma"], cov = root["image_point_covariance"];
     if (!sigma.isNone() && !cov.isNone())
-        fail(Error::StsParseError, file,
+        fileError(Error::StsParseError, file,
              "nodes 'image_point_sigma' and 'image_point_covariance' are mutually exclusive; give at most one of them");
     if (!sigma.isNone())
     {
         if (!isNumber(sigma))
-            fail(Error::StsParseError, file,
+            fileError(Error::StsParseError, file,
                  "node 'image_point_sigma' must be a number (px), got " + describeNode(sigma));
         const double s = (double)sigma;
         if (!(s > 0) || !std::isfinite(s))
-            fail(Error::StsBadArg, file, format("node 'image_point_sigma' must be a finite sigma > 0 (px), got %g", s));
+            fileError(Error::StsBadArg, file, format("node 'image_point_sigma' must be a finite sigma > 0 (px), got %g", s));
         return Mat::eye(n, n, CV_64F) * (s * s);
     }
     if (!cov.isNone())
@@ -553,7 +435,7 @@ Calibration readModuleFile(const InputFile& f)
     const FileNode typeNode = f["model"];
     const String accepted = joinNames(kModelFormats, "\"");
     if (!typeNode.isString())
-        fail(Error::StsParseError, f.name(), "node 'model' must be a string naming the model type (" + accepted +
+        fileError(Error::StsParseError, f.name(), "node 'model' must be a string naming the model type (" + accepted +
                                              "), got " + describeNode(typeNode));
     const String type = (String)typeNode;
     const ModelFormat* modelFormat = 0;
@@ -561,7 +443,7 @@ Calibration readModuleFile(const InputFile& f)
         if (type == m.name)
             modelFormat = &m;
     if (!modelFormat)
-        fail(Error::StsBadArg, f.name(), "node 'model' must be one of " + accepted + ", got \"" + type + "\"");
+        fileError(Error::StsBadArg, f.name(), "node 'model' must be one of " + accepted + ", got \"" + type + "\"");
     Calibration c;
     try
     {
@@ -573,7 +455,7 @@ Calibration readModuleFile(const InputFile& f)
         rethrowWithFile(e, f.name());
     }
     if (c.model->numViews() < 1)
-        fail(Error::StsParseError, f.name(), "the " + type + " model read from the file has no views");
+        fileError(Error::StsParseError, f.name(), "the " + type + " model read from the file has no views");
     c.paramCovariance = readParamCovariance(f.name(), f.root(), *c.model);
     c.imagePointCovariance = readImagePointCovariance(f.name(), f.root(), c.model->numViews());
     return c;
@@ -590,7 +472,7 @@ Calibration readSingleFile(const String& file)
         return readSingleCamera(f);
     const String hint = f.has("R") ? "; it holds 'R': a stereo_calib.cpp pair is read from "
                                      "\"intrinsics.yml,extrinsics.yml\"" : "";
-    fail(Error::StsParseError, file, "not a calibration file: expected a top-level node 'model' (the module's format), "
+    fileError(Error::StsParseError, file, "not a calibration file: expected a top-level node 'model' (the module's format), "
                                      "'M1' (with D1, M2, D2, R, T: stereo_calib.cpp) or 'camera_matrix' (with "
                                      "distortion_coefficients: calibration.cpp)" + hint);
 }
@@ -690,39 +572,22 @@ void writeContents(FileStorage& fs, int format, const Calibration& c, const Mat&
 
 // ---- public functions ------------------------------------------------------------------------------------
 
-std::vector<String> builtinModelNames()
-{
-    std::vector<String> names;
-    for (const BuiltinModel& b : kBuiltinModels)
-        names.push_back(b.name);
-    return names;
-}
-
-Ptr<ImageFormationModel> builtinModel(const String& name)
-{
-    for (const BuiltinModel& b : kBuiltinModels)
-        if (name == b.name)
-            return b.create();
-    CV_Error(Error::StsBadArg, "builtinModel: unknown name '" + name + "'; accepted names: " +
-                               joinNames(kBuiltinModels, ""));
-}
-
 Calibration readCalibration(const String& source)
 {
-    for (const BuiltinModel& b : kBuiltinModels)
-        if (source == b.name)
-        {
-            Calibration c;
-            c.model = b.create();
-            return c;
-        }
+    const std::vector<String> builtins = builtinModelNames();
+    if (std::find(builtins.begin(), builtins.end(), source) != builtins.end())
+    {
+        Calibration c;
+        c.model = builtinModel(source);
+        return c;
+    }
     std::error_code ec;
     const size_t comma = source.find(',');
     if (comma == String::npos || std::filesystem::exists(std::filesystem::path(source), ec))
     {
         if (comma == String::npos && !std::filesystem::exists(std::filesystem::path(source), ec))
             CV_Error(Error::StsObjectNotFound, source + ": no such file, and not a built-in model name (" +
-                                               joinNames(kBuiltinModels, "") + ")");
+                                               joinNames(builtins) + ")");
         return readSingleFile(source);
     }
     const String first = trim(source.substr(0, comma)), second = trim(source.substr(comma + 1));
@@ -809,7 +674,7 @@ Mat readParamCovariance(const String& filename, const Ptr<ImageFormationModel>& 
     const InputFile f(filename);
     const Mat C = readParamCovariance(f.name(), f.root(), *model);
     if (C.empty())
-        fail(Error::StsParseError, filename, "no calibration covariance: expected a node 'calibration_covariance', "
+        fileError(Error::StsParseError, filename, "no calibration covariance: expected a node 'calibration_covariance', "
                                              "'calibration_std_deviations' or 'intrinsics_std_deviations'");
     return C;
 }
@@ -821,7 +686,7 @@ Mat readImagePointCovariance(const String& filename, int numViews)
     const InputFile f(filename);
     const Mat C = readImagePointCovariance(f.name(), f.root(), numViews);
     if (C.empty())
-        fail(Error::StsParseError, filename, "no image point error: expected a node 'image_point_sigma' or "
+        fileError(Error::StsParseError, filename, "no image point error: expected a node 'image_point_sigma' or "
                                              "'image_point_covariance'");
     return C;
 }

@@ -8,6 +8,8 @@
 // their derivatives with respect to the rotation vector, tilt matrices, the projection centres) is computed
 // once per view at construction: projectPoint() and backprojectPoint() work on fixed-size types only.
 #include "precomp.hpp"
+#include "array_utils.hpp"
+#include "persistence.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -156,26 +158,18 @@ void tiltMatrices(double tauX, double tauY, Matx33d& T, Matx33d& dTdX, Matx33d& 
     Tinv = rotXY.t() * Matx33d(inv, 0, inv * rotXY(0, 2), 0, inv, inv * rotXY(1, 2), 0, 0, 1);
 }
 
-String describe(const Mat& m)
-{
-    if (m.empty())
-        return "an empty matrix";
-    return format("%dx%d %s", m.rows, m.cols,
-                  m.channels() == 1 ? depthToString(m.depth()) : typeToString(m.type()).c_str());
-}
-
 //! A 1-channel CV_64F copy of an input of depth CV_32F/CV_64F (multi-channel 1x1 / Nx1 inputs are unrolled).
 Mat toDouble(const Mat& m, const String& name)
 {
     if (m.empty())
         return Mat();
     if (m.depth() != CV_32F && m.depth() != CV_64F)
-        CV_Error(Error::StsBadArg, format("%s must be CV_64F or CV_32F, got %s", name.c_str(), describe(m).c_str()));
+        CV_Error(Error::StsBadArg, format("%s must be CV_64F or CV_32F, got %s", name.c_str(), detail::describeMat(m).c_str()));
     Mat src = m;
     if (m.channels() > 1)
     {
         if (m.rows != 1 && m.cols != 1)
-            CV_Error(Error::StsBadArg, format("%s must be a 1-channel matrix, got %s", name.c_str(), describe(m).c_str()));
+            CV_Error(Error::StsBadArg, format("%s must be a 1-channel matrix, got %s", name.c_str(), detail::describeMat(m).c_str()));
         src = m.reshape(1, 1);
     }
     Mat out;
@@ -196,7 +190,7 @@ void parseCameraMatrix(const Mat& in, const String& name, ViewParams& p)
 {
     const Mat A = toDouble(in, name);
     if (A.rows != 3 || A.cols != 3)
-        CV_Error(Error::StsBadSize, format("%s must be a 3x3 CV_64F matrix, got %s", name.c_str(), describe(in).c_str()));
+        CV_Error(Error::StsBadSize, format("%s must be a 3x3 CV_64F matrix, got %s", name.c_str(), detail::describeMat(in).c_str()));
     checkFinite(A, name);
     const double* a = A.ptr<double>();
     if (std::abs(a[3]) > kCameraMatrixTol || std::abs(a[6]) > kCameraMatrixTol || std::abs(a[7]) > kCameraMatrixTol ||
@@ -224,7 +218,7 @@ void parseDistortion(const Mat& in, const String& name, ViewParams& p)
     const int n = (int)D.total();
     if ((!D.empty() && D.rows != 1 && D.cols != 1) || !isValidDistCount(n))
         CV_Error(Error::StsBadSize, format("%s must have 0, 4, 5, 8, 12 or 14 coefficients (a row or column vector), "
-                                           "got %s", name.c_str(), describe(in).c_str()));
+                                           "got %s", name.c_str(), detail::describeMat(in).c_str()));
     if (n > 0)
         checkFinite(D.reshape(1, 1), name);
     p.numDist = n;
@@ -258,7 +252,7 @@ Vec3d parseRotation(const Mat& in, const String& name)
         return Vec3d(m.at<double>(0), m.at<double>(1), m.at<double>(2));
     }
     CV_Error(Error::StsBadSize, format("%s must be a 3x3 rotation matrix or a 3x1 rotation vector, got %s", name.c_str(),
-                                       describe(in).c_str()));
+                                       detail::describeMat(in).c_str()));
 }
 
 Vec3d parseTranslation(const Mat& in, const String& name)
@@ -266,7 +260,7 @@ Vec3d parseTranslation(const Mat& in, const String& name)
     const Mat m = toDouble(in, name);
     if (m.total() != 3 || (m.rows != 1 && m.cols != 1))
         CV_Error(Error::StsBadSize, format("%s must be a 3x1 translation vector (mm), got %s", name.c_str(),
-                                           describe(in).c_str()));
+                                           detail::describeMat(in).c_str()));
     checkFinite(m.reshape(1, 1), name);
     return Vec3d(m.at<double>(0), m.at<double>(1), m.at<double>(2));
 }
@@ -314,119 +308,68 @@ std::vector<Mat> listOf(InputArrayOfArrays a)
     return out;
 }
 
-// ---- reading the module's file format -------------------------------------------------------------------------
+// ---- reading the module's file format (the readers and error style of persistence.hpp) -----------------
 
-String nodeType(const FileNode& n)
+const char* const kDistortionExpected =
+    "a 1xN or Nx1 CV_64F matrix with N = 4, 5, 8, 12 or 14 distortion coefficients (or empty)";
+
+//! A 3x3 matrix node, also as a plain sequence of 9 numbers (row-major).
+Mat read3x3(const FileNode& n, const String& name, const String& expected)
 {
-    if (n.isInt()) return "an integer";
-    if (n.isReal()) return "a real number";
-    if (n.isString()) return format("the string \"%s\"", ((String)n).c_str());
-    if (n.isSeq()) return format("a sequence of %d", (int)n.size());
-    if (n.isMap()) return "a map";
-    return "nothing";
+    const Mat m = detail::readMatrix(String(), n, name, expected);
+    return m.total() == 9 && (m.rows == 1 || m.cols == 1) ? m.reshape(1, 3) : m;
 }
 
-//! A matrix node: an opencv-matrix map or a sequence of numbers (returned as 1 x n). Empty Mat when absent.
-Mat readMatrix(const FileNode& n, const String& name)
-{
-    if (n.empty() || n.isNone())
-        return Mat();
-    Mat m;
-    if (n.isMap())
-    {
-        try
-        {
-            n >> m;
-        }
-        catch (const cv::Exception& e)
-        {
-            CV_Error(Error::StsParseError, format("%s must be an opencv-matrix: %s", name.c_str(), e.err.c_str()));
-        }
-        if (m.empty() && !(n["rows"].isInt() && n["cols"].isInt()))
-            CV_Error(Error::StsParseError, format("%s must be an opencv-matrix (rows, cols, dt, data)", name.c_str()));
-        if (m.empty())  // a legitimate 1x0 / 0x0 matrix
-            return Mat(1, 0, CV_64F);
-        return m;
-    }
-    if (n.isSeq())
-    {
-        m.create(1, (int)n.size(), CV_64F);
-        for (int i = 0; i < (int)n.size(); ++i)
-        {
-            const FileNode e = n[i];
-            if (!e.isReal() && !e.isInt())
-                CV_Error(Error::StsParseError, format("%s[%d] must be a number, got %s", name.c_str(), i,
-                                                      nodeType(e).c_str()));
-            m.at<double>(i) = (double)e;
-        }
-        return m;
-    }
-    CV_Error(Error::StsParseError, format("%s must be a matrix (an opencv-matrix or a sequence of numbers), got %s",
-                                          name.c_str(), nodeType(n).c_str()));
-}
-
-//! A sequence of 9 numbers becomes 3x3 (row-major); anything else is left as is.
-Mat as3x3(const Mat& m)
-{
-    return (m.rows == 1 && m.cols == 9) ? m.reshape(1, 3) : m;
-}
-
-int readInt(const FileNode& parent, const char* key, const String& parentName)
+//! An optional integer node: 0 when absent.
+int readOptionalInt(const FileNode& parent, const char* key, const String& parentName)
 {
     const FileNode n = parent[key];
-    if (n.empty() || n.isNone())
-        return 0;
-    if (!n.isInt())
-        CV_Error(Error::StsParseError, format("%s.%s must be an integer, got %s", parentName.c_str(), key,
-                                              nodeType(n).c_str()));
-    return (int)n;
+    return detail::isMissing(n) ? 0 : detail::readInt(String(), n, parentName + "." + key);
 }
 
 ViewParams readView(const FileNode& v, const String& name)
 {
-    if (!v.isMap())
-        CV_Error(Error::StsParseError, format("%s must be a map (image_width, image_height, camera_matrix, "
-                                              "distortion_coefficients, rotation, translation), got %s",
-                                              name.c_str(), nodeType(v).c_str()));
+    using detail::nodeName;
+    detail::checkMap(String(), v, name, "a map (image_width, image_height, camera_matrix, distortion_coefficients, "
+                                        "rotation, translation)");
     ViewParams p;
-    p.size = Size(readInt(v, "image_width", name), readInt(v, "image_height", name));
-    checkImageSize(p.size, name + ".image_width x image_height");
+    p.size = Size(readOptionalInt(v, "image_width", name), readOptionalInt(v, "image_height", name));
+    checkImageSize(p.size, nodeName(name + ".image_width/image_height"));
 
-    const String cmName = name + ".camera_matrix";
-    const Mat A = as3x3(readMatrix(v["camera_matrix"], cmName));
-    if (A.empty())
-        CV_Error(Error::StsParseError, format("%s is missing (a 3x3 CV_64F matrix)", cmName.c_str()));
-    parseCameraMatrix(A, cmName, p);
+    const String cmName = name + ".camera_matrix", cmExpected = "a 3x3 CV_64F matrix";
+    parseCameraMatrix(read3x3(detail::requireNode(String(), v, "camera_matrix", cmName, cmExpected), cmName, cmExpected),
+                      nodeName(cmName), p);
 
     const String dName = name + ".distortion_coefficients";
-    parseDistortion(readMatrix(v["distortion_coefficients"], dName), dName, p);
+    const FileNode dn = v["distortion_coefficients"];
+    if (!detail::isMissing(dn))
+        parseDistortion(detail::readMatrix(String(), dn, dName, kDistortionExpected), nodeName(dName), p);
 
     const String rName = name + ".rotation", rvName = name + ".rotation_vector";
-    const Mat Rm = readMatrix(v["rotation"], rName), rv = readMatrix(v["rotation_vector"], rvName);
-    if (!Rm.empty() && !rv.empty())
-        CV_Error(Error::StsParseError, format("%s must have either rotation or rotation_vector, not both", name.c_str()));
-    if (!Rm.empty())
+    const FileNode rn = v["rotation"], rvn = v["rotation_vector"];
+    if (!detail::isMissing(rn) && !detail::isMissing(rvn))
+        detail::fileError(Error::StsParseError, String(), "nodes '" + rName + "' and '" + rvName + "' are mutually "
+                                                          "exclusive; give one of them");
+    if (!detail::isMissing(rn))
     {
-        const Mat R3 = as3x3(Rm);
-        if (R3.rows != 3 || R3.cols != 3)
-            CV_Error(Error::StsBadSize, format("%s must be a 3x3 CV_64F matrix, got %s", rName.c_str(), describe(Rm).c_str()));
-        p.rvec = parseRotation(R3, rName);
+        const String expected = "a 3x3 CV_64F rotation matrix";
+        const Mat R = read3x3(rn, rName, expected);
+        if (R.rows != 3 || R.cols != 3)
+            detail::fileError(Error::StsParseError, String(), nodeName(rName) + " must be " + expected + ", got " +
+                                                              detail::describeMat(R));
+        p.rvec = parseRotation(R, nodeName(rName));
     }
-    else if (!rv.empty())
-    {
-        const Mat r = toDouble(rv, rvName);
-        if (r.total() != 3)
-            CV_Error(Error::StsBadSize, format("%s must be a 3x1 CV_64F vector, got %s", rvName.c_str(), describe(rv).c_str()));
-        p.rvec = parseRotation(r, rvName);
-    }
+    else if (!detail::isMissing(rvn))
+        p.rvec = parseRotation(detail::readVector(String(), rvn, rvName, {3}, "a 3x1 CV_64F rotation vector"),
+                               nodeName(rvName));
     else
-        CV_Error(Error::StsParseError, format("%s must have rotation (3x3) or rotation_vector (3x1)", name.c_str()));
+        detail::missingNode(String(), rName, "a 3x3 CV_64F rotation matrix, or '" + rvName + "', a 3x1 rotation vector");
 
     const String tName = name + ".translation";
-    const Mat t = readMatrix(v["translation"], tName);
-    if (t.empty())
-        CV_Error(Error::StsParseError, format("%s is missing (a 3x1 CV_64F vector, mm)", tName.c_str()));
-    p.t = parseTranslation(t, tName);
+    p.t = parseTranslation(detail::readMatrix(String(), detail::requireNode(String(), v, "translation", tName,
+                                                                           "a 3x1 CV_64F vector, mm"),
+                                              tName, "a 3x1 CV_64F vector, mm"),
+                           nodeName(tName));
     return p;
 }
 
@@ -492,7 +435,7 @@ public:
             const Mat m = params.getMat();
             if (m.channels() != 1 || (m.depth() != CV_64F && m.depth() != CV_32F) || (m.rows != 1 && m.cols != 1))
                 CV_Error(Error::StsBadArg, format("params must be a 1-channel CV_64F vector of numParams() = %d entries, "
-                                                  "got %s", numParams_, describe(m).c_str()));
+                                                  "got %s", numParams_, detail::describeMat(m).c_str()));
             m.reshape(1, (int)m.total()).convertTo(k, CV_64F);
         }
         if ((int)k.total() != numParams_)
@@ -771,17 +714,15 @@ public:
     void read(const FileNode& fn) CV_OVERRIDE
     {
         if (!fn.isMap())
-            CV_Error(Error::StsParseError, format("a pinhole rig must be a map with the keys model and views, got %s",
-                                                  nodeType(fn).c_str()));
-        const FileNode m = fn["model"];
-        if (!m.isString())
-            CV_Error(Error::StsParseError, format("model must be the string \"pinhole_rig\", got %s", nodeType(m).c_str()));
-        if ((String)m != "pinhole_rig")
-            CV_Error(Error::StsParseError, format("model must be \"pinhole_rig\", got \"%s\"", ((String)m).c_str()));
+            detail::fileError(Error::StsParseError, String(), "a pinhole rig must be a map with the nodes model and "
+                                                              "views, got " + detail::describeNode(fn));
+        const char* const type = "the string \"pinhole_rig\"";
+        const FileNode m = detail::requireNode(String(), fn, "model", "model", type);
+        if (!m.isString() || (String)m != "pinhole_rig")
+            detail::wrongNode(String(), m, "model", type);
         const FileNode vs = fn["views"];
         if (!vs.isSeq() || vs.size() == 0)
-            CV_Error(Error::StsParseError, format("views must be a non-empty sequence of maps (one per view), got %s",
-                                                  nodeType(vs).c_str()));
+            detail::wrongNode(String(), vs, "views", "a non-empty sequence of maps (one per view)");
         std::vector<ViewParams> params;
         for (int i = 0; i < (int)vs.size(); ++i)
             params.push_back(readView(vs[i], format("views[%d]", i)));

@@ -6,20 +6,10 @@
 // with its Jacobians from the implicit function theorem. See PrismModel in models.hpp.
 #include "precomp.hpp"
 #include "array_utils.hpp"
+#include "persistence.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
-
-PrismModel::Geometry::Geometry()
-    : imageSize(1920, 1080), fx(910), fy(910), cx(960), cy(540), skew(0), k1(0.05), k2(0), uSplit(960),
-      glassIndex(1.5168), view0Plane1Normal(0, 0, 1), view0Plane1Offset(0.8),
-      view0Plane2Normal(-std::sin(38 * CV_PI / 180), 0, std::cos(38 * CV_PI / 180)),
-      view0Plane2Offset(2.3 * std::cos(38 * CV_PI / 180)), view1Plane1Normal(0, 0, 1), view1Plane1Offset(0.8),
-      view1Plane2Normal(std::sin(38 * CV_PI / 180), 0, std::cos(38 * CV_PI / 180)),
-      view1Plane2Offset(2.3 * std::cos(38 * CV_PI / 180)), lensFromWorldRotation(0, 0, 0),
-      lensFromWorldTranslation(0, 0, 0)
-{
-}
 
 namespace {
 
@@ -874,107 +864,74 @@ void PrismModelImpl::write(FileStorage& fs) const
     fs << "}";
 }
 
-static FileNode requireNode(const FileNode& parent, const char* name, const String& path)
+// The readers and error style of persistence.hpp; the file name is prefixed by readCalibration().
+static double readNumber(const FileNode& parent, const char* key, const String& prefix, bool required, double dflt)
 {
-    const FileNode n = parent[name];
-    if (n.empty() || n.isNone())
-        CV_Error(Error::StsParseError, format("prism model: node '%s' is missing", path.c_str()));
-    return n;
-}
-
-static double readReal(const FileNode& n, const String& path)
-{
-    if (!n.isReal() && !n.isInt())
-        CV_Error(Error::StsParseError, format("prism model: node '%s' must be a number", path.c_str()));
-    return (double)n;
-}
-
-static double readReal(const FileNode& parent, const char* name, const String& prefix, bool required, double dflt)
-{
-    const String path = prefix.empty() ? String(name) : prefix + "." + name;
-    const FileNode n = parent[name];
-    if (n.empty() || n.isNone())
+    const String name = prefix.empty() ? String(key) : prefix + "." + key;
+    const FileNode n = parent[key];
+    if (detail::isMissing(n))
     {
         if (required)
-            CV_Error(Error::StsParseError, format("prism model: node '%s' is missing", path.c_str()));
+            detail::missingNode(String(), name, "a number");
         return dflt;
     }
-    return readReal(n, path);
+    return detail::readNumber(String(), n, name);
 }
 
-static int readInt(const FileNode& parent, const char* name)
+static Vec3d readVec3(const FileNode& parent, const char* key, const String& prefix)
 {
-    const FileNode n = requireNode(parent, name, name);
-    if (!n.isInt())
-        CV_Error(Error::StsParseError, format("prism model: node '%s' must be an integer", name));
-    return (int)n;
-}
-
-static Vec3d readVec(const FileNode& parent, const char* name, const String& prefix, bool required)
-{
-    const String path = prefix + "." + name;
-    const FileNode n = parent[name];
-    if (n.empty() || n.isNone())
-    {
-        if (required)
-            CV_Error(Error::StsParseError, format("prism model: node '%s' is missing", path.c_str()));
-        return Vec3d();
-    }
-    if (!n.isSeq() || n.size() != 3)
-        CV_Error(Error::StsParseError,
-                 format("prism model: node '%s' must be a sequence of 3 numbers, got %s of %d element(s)", path.c_str(),
-                        n.isSeq() ? "a sequence" : "a non-sequence", (int)n.size()));
-    Vec3d v;
-    for (int i = 0; i < 3; ++i)
-        v[i] = readReal(n[i], format("%s[%d]", path.c_str(), i));
-    return v;
+    const String name = prefix + "." + key, expected = "a sequence of 3 numbers";
+    const Mat v = detail::readVector(String(), detail::requireNode(String(), parent, key, name, expected), name, {3},
+                                     expected);
+    return Vec3d(v.at<double>(0), v.at<double>(1), v.at<double>(2));
 }
 
 void PrismModelImpl::read(const FileNode& fn)
 {
     if (!fn.isMap())
-        CV_Error(Error::StsParseError, "prism model: the node to read must be a map holding 'model: \"prism\"'");
-    const FileNode m = requireNode(fn, "model", "model");
+        detail::fileError(Error::StsParseError, String(), "a prism model must be a map holding 'model: \"prism\"', got " +
+                                                          detail::describeNode(fn));
+    const char* const type = "the string \"prism\"";
+    const FileNode m = detail::requireNode(String(), fn, "model", "model", type);
     if (!m.isString() || (String)m != "prism")
-        CV_Error(Error::StsParseError,
-                 format("prism model: node 'model' must be \"prism\", got \"%s\"", m.isString() ? ((String)m).c_str() : "(not a string)"));
+        detail::wrongNode(String(), m, "model", type);
     Geometry g;
-    g.imageSize = Size(readInt(fn, "image_width"), readInt(fn, "image_height"));
-    g.uSplit = readReal(fn, "u_split", "", true, 0);
-    const FileNode cam = requireNode(fn, "camera", "camera");
-    if (!cam.isMap())
-        CV_Error(Error::StsParseError, "prism model: node 'camera' must be a map (fx, fy, cx, cy, skew, k1, k2)");
-    g.fx = readReal(cam, "fx", "camera", true, 0);
-    g.fy = readReal(cam, "fy", "camera", true, 0);
-    g.cx = readReal(cam, "cx", "camera", true, 0);
-    g.cy = readReal(cam, "cy", "camera", true, 0);
-    g.skew = readReal(cam, "skew", "camera", false, 0);
-    g.k1 = readReal(cam, "k1", "camera", false, 0);
-    g.k2 = readReal(cam, "k2", "camera", false, 0);
-    g.glassIndex = readReal(fn, "glass_index", "", true, 0);
+    g.imageSize = Size(detail::readInt(String(), detail::requireNode(String(), fn, "image_width", "image_width", "an integer"),
+                                       "image_width"),
+                       detail::readInt(String(), detail::requireNode(String(), fn, "image_height", "image_height", "an integer"),
+                                       "image_height"));
+    g.uSplit = readNumber(fn, "u_split", "", true, 0);
+    const FileNode cam = detail::requireNode(String(), fn, "camera", "camera", "a map (fx, fy, cx, cy, skew, k1, k2)");
+    detail::checkMap(String(), cam, "camera", "a map (fx, fy, cx, cy, skew, k1, k2)");
+    g.fx = readNumber(cam, "fx", "camera", true, 0);
+    g.fy = readNumber(cam, "fy", "camera", true, 0);
+    g.cx = readNumber(cam, "cx", "camera", true, 0);
+    g.cy = readNumber(cam, "cy", "camera", true, 0);
+    g.skew = readNumber(cam, "skew", "camera", false, 0);
+    g.k1 = readNumber(cam, "k1", "camera", false, 0);
+    g.k2 = readNumber(cam, "k2", "camera", false, 0);
+    g.glassIndex = readNumber(fn, "glass_index", "", true, 0);
     Vec3d* normals[2][2] = { { &g.view0Plane1Normal, &g.view0Plane2Normal }, { &g.view1Plane1Normal, &g.view1Plane2Normal } };
     double* offsets[2][2] = { { &g.view0Plane1Offset, &g.view0Plane2Offset }, { &g.view1Plane1Offset, &g.view1Plane2Offset } };
     for (int view = 0; view < 2; ++view)
     {
         const String vname = format("view%d", view);
-        const FileNode vn = requireNode(fn, vname.c_str(), vname);
+        const FileNode vn = detail::requireNode(String(), fn, vname.c_str(), vname, "a map (plane1, plane2)");
         for (int j = 0; j < 2; ++j)
         {
             const String pname = format("plane%d", j + 1), path = vname + "." + pname;
-            const FileNode pn = requireNode(vn, pname.c_str(), path);
-            if (!pn.isMap())
-                CV_Error(Error::StsParseError, format("prism model: node '%s' must be a map (normal, d)", path.c_str()));
-            *normals[view][j] = readVec(pn, "normal", path, true);
-            *offsets[view][j] = readReal(pn, "d", path, true, 0);
+            const FileNode pn = detail::requireNode(String(), vn, pname.c_str(), path, "a map (normal, d)");
+            detail::checkMap(String(), pn, path, "a map (normal, d)");
+            *normals[view][j] = readVec3(pn, "normal", path);
+            *offsets[view][j] = readNumber(pn, "d", path, true, 0);
         }
     }
     const FileNode e = fn["lens_from_world"];
-    if (!e.empty() && !e.isNone())
+    if (!detail::isMissing(e))
     {
-        if (!e.isMap())
-            CV_Error(Error::StsParseError, "prism model: node 'lens_from_world' must be a map (rvec, tvec)");
-        g.lensFromWorldRotation = readVec(e, "rvec", "lens_from_world", true);
-        g.lensFromWorldTranslation = readVec(e, "tvec", "lens_from_world", true);
+        detail::checkMap(String(), e, "lens_from_world", "a map (rvec, tvec)");
+        g.lensFromWorldRotation = readVec3(e, "rvec", "lens_from_world");
+        g.lensFromWorldTranslation = readVec3(e, "tvec", "lens_from_world");
     }
     else
     {
@@ -989,7 +946,7 @@ void PrismModelImpl::read(const FileNode& fn)
     }
     catch (const cv::Exception& ex)
     {
-        CV_Error(Error::StsParseError, "prism model: invalid model in the file: " + ex.err);
+        CV_Error(Error::StsParseError, "the prism model of the file is invalid: " + ex.err);
     }
     g_ = tmp->g_;
     ch_[0] = tmp->ch_[0];

@@ -913,48 +913,48 @@ TEST(StereoUncertainty_PinholeRigModel, readNamesTheOffendingNode)
                             "      rows: 2\n      cols: 3\n      dt: d\n      data: [ 1., 0., 0., 0., 1., 0. ]\n"
                             "    rotation_vector: [ 0., 0., 0. ]\n    translation: [ 0., 0., 0. ]\n");
         },
-        "views[1].camera_matrix must be a 3x3 CV_64F matrix, got 2x3"));
+        "node 'views[1].camera_matrix' must be a 3x3 CV_64F matrix, got 2x3 CV_64F"));
     EXPECT_TRUE(throwsNaming(
         [&] {
             readYaml(head + "  - camera_matrix: [ 400., 0., 300., 0., 400., 200., 0., 0., 1. ]\n"
                             "    distortion_coefficients: [ 0.1, 0., 0., 0., 0., 0. ]\n"
                             "    rotation_vector: [ 0., 0., 0. ]\n    translation: [ 0., 0., 0. ]\n");
         },
-        "views[1].distortion_coefficients must have 0, 4, 5, 8, 12 or 14 coefficients"));
+        "node 'views[1].distortion_coefficients' must have 0, 4, 5, 8, 12 or 14 coefficients"));
     EXPECT_TRUE(throwsNaming(
         [&] {
             readYaml(head + "  - camera_matrix: [ 400., 0., 300., 0., 400., 200., 0., 0., 1. ]\n"
                             "    rotation: [ 1., 0., 0., 0., 1., 0., 0., 0., 1.1 ]\n    translation: [ 0., 0., 0. ]\n");
         },
-        "views[1].rotation must be a rotation matrix to 1e-6"));
+        "node 'views[1].rotation' must be a rotation matrix to 1e-6"));
     EXPECT_TRUE(throwsNaming(
         [&] {
             readYaml(head + "  - camera_matrix: [ 400., 0., 300., 0., 400., 200., 0., 0., 1. ]\n"
                             "    rotation_vector: [ 0., 0., 0. ]\n");
         },
-        "views[1].translation is missing"));
+        "missing node 'views[1].translation'"));
     EXPECT_TRUE(throwsNaming(
         [&] {
             readYaml(head + "  - camera_matrix: [ 400., 0., 300., 0., 400., 200., 0., 0., 1. ]\n"
                             "    translation: [ 0., 0., 0. ]\n");
         },
-        "views[1] must have rotation (3x3) or rotation_vector (3x1)"));
+        "missing node 'views[1].rotation' (expected a 3x3 CV_64F rotation matrix, or 'views[1].rotation_vector'"));
     EXPECT_TRUE(throwsNaming(
         [&] {
             readYaml(head + "  - image_width: 12.5\n    camera_matrix: [ 400., 0., 300., 0., 400., 200., 0., 0., 1. ]\n"
                             "    rotation_vector: [ 0., 0., 0. ]\n    translation: [ 0., 0., 0. ]\n");
         },
-        "views[1].image_width must be an integer, got a real number"));
+        "node 'views[1].image_width' must be an integer, got the number 12.5"));
 }
 
 TEST(StereoUncertainty_PinholeRigModel, readRejectsOtherModelsAndMissingViews)
 {
     EXPECT_TRUE(throwsNaming([] { readYaml("%YAML:1.0\n---\nmodel: prism\nviews: []\n"); },
-                             "model must be \"pinhole_rig\", got \"prism\""));
+                             "node 'model' must be the string \"pinhole_rig\", got the string \"prism\""));
     EXPECT_TRUE(throwsNaming([] { readYaml("%YAML:1.0\n---\nviews: []\n"); },
-                             "model must be the string \"pinhole_rig\", got nothing"));
+                             "missing node 'model' (expected the string \"pinhole_rig\")"));
     EXPECT_TRUE(throwsNaming([] { readYaml("%YAML:1.0\n---\nmodel: pinhole_rig\nviews: 3\n"); },
-                             "views must be a non-empty sequence of maps"));
+                             "node 'views' must be a non-empty sequence of maps (one per view), got the integer 3"));
 }
 
 TEST(StereoUncertainty_PinholeRigModel, failedReadLeavesTheModelUnchanged)
@@ -964,7 +964,7 @@ TEST(StereoUncertainty_PinholeRigModel, failedReadLeavesTheModelUnchanged)
     rig->getParams(before);
     FileStorage fs(std::string("%YAML:1.0\n---\nmodel: pinhole_rig\nviews:\n") + kViewYaml + "  - 7\n",
                    FileStorage::READ | FileStorage::MEMORY | FileStorage::FORMAT_YAML);
-    EXPECT_TRUE(throwsNaming([&] { rig->read(fs.root()); }, "views[1] must be a map"));
+    EXPECT_TRUE(throwsNaming([&] { rig->read(fs.root()); }, "node 'views[1]' must be a map"));
     ASSERT_EQ(rig->numViews(), 3);
     rig->getParams(after);
     EXPECT_EQ(cv::norm(before, after, NORM_INF), 0);

@@ -8,7 +8,8 @@
 #include "precomp.hpp"
 #include "array_utils.hpp"
 #include "measurement_range.hpp"
-#include "propagation_problem.hpp"
+#include "monte_carlo_statistics.hpp"
+#include "point_set_problem.hpp"
 
 #include <atomic>
 
@@ -61,80 +62,6 @@ private:
     bool withPoints_;
     mutable std::atomic<bool> failed_{false};
 };
-
-// ---- Monte Carlo extras from the sorted samples ----------------------------------------------------------
-
-//! Quantile q of sorted values, linear interpolation between order statistics (Hyndman-Fan type 7, as the
-//! percentile intervals of MonteCarloPropagator).
-double quantileSorted(const std::vector<double>& v, double q)
-{
-    q = std::min(1.0, std::max(0.0, q));
-    const double h = (v.size() - 1) * q;
-    const size_t lo = (size_t)std::floor(h);
-    const size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (h - lo) * (v[hi] - v[lo]);
-}
-
-//! Standard error of the q-quantile from order statistics: half the distance between the quantiles at
-//! q -+ sqrt(q (1-q) / n), which bracket it with about 68% probability (the binomial distribution of the rank).
-double quantileStdErr(const std::vector<double>& v, double q)
-{
-    const double s = std::sqrt(q * (1 - q) / (double)v.size());
-    return 0.5 * (quantileSorted(v, q + s) - quantileSorted(v, q - s));
-}
-
-void monteCarloExtras(const std::vector<double>& v, double P, int bins, MeasurementUncertainty& u)
-{
-    const int n = (int)v.size();
-    // GUM S1 7.7.2: q = int(P n + 1/2) samples apart; the shortest of [y_(i), y_(i+q)].
-    int q = (int)std::floor(P * n + 0.5);
-    q = std::min(std::max(q, 1), n - 1);
-    int best = 0;
-    for (int i = 1; i + q < n; ++i)
-        if (v[i + q] - v[i] < v[best + q] - v[best])
-            best = i;
-    u.shortestInterval = Interval(v[best], v[best + q], P);
-    u.stderrShortestLower = quantileStdErr(v, best / (n - 1.0));
-    u.stderrShortestUpper = quantileStdErr(v, (best + q) / (n - 1.0));
-
-    // Skewness g = m3 / m2^1.5 and its delta-method standard error: with d = x - mean, the influence function
-    // of g is (d^3 - m3 - 3 m2 d) / m2^1.5 - 1.5 m3 / m2^2.5 (d^2 - m2), and Var(g) = E[IF^2] / n.
-    double mean = 0;
-    for (double x : v)
-        mean += x;
-    mean /= n;
-    double m2 = 0, m3 = 0;
-    for (double x : v)
-    {
-        const double d = x - mean;
-        m2 += d * d;
-        m3 += d * d * d;
-    }
-    m2 /= n;
-    m3 /= n;
-    if (m2 > 0)
-    {
-        u.skewness = m3 / std::pow(m2, 1.5);
-        double sif = 0;
-        for (double x : v)
-        {
-            const double d = x - mean;
-            const double inf = (d * d * d - m3 - 3 * m2 * d) / std::pow(m2, 1.5) - 1.5 * m3 / std::pow(m2, 2.5) * (d * d - m2);
-            sif += inf * inf;
-        }
-        u.stderrSkewness = std::sqrt(sif / n / n);
-    }
-
-    // Histogram over [min, max].
-    const double lo = v.front(), width = std::max(v.back() - v.front(), std::numeric_limits<double>::min());
-    u.histogramCounts = Mat::zeros(1, bins, CV_32S);
-    u.histogramEdges.create(1, bins + 1, CV_64F);
-    for (int b = 0; b <= bins; ++b)
-        u.histogramEdges.at<double>(b) = lo + width * b / bins;
-    u.histogramEdges.at<double>(bins) = v.back();
-    for (double x : v)
-        ++u.histogramCounts.at<int>(std::min(bins - 1, (int)((x - lo) / width * bins)));
-}
 
 void checkParams(const MeasurementPropagator::Params& p)
 {
@@ -297,7 +224,9 @@ private:
         u.stderrUpper = mc.stderrUpper.at<double>(0);
         std::vector<double> v(mc.samples.begin<double>(), mc.samples.end<double>());
         std::sort(v.begin(), v.end());
-        monteCarloExtras(v, P, params_.histogramBins, u);
+        detail::shortestCoverageInterval(v, P, u.shortestInterval, u.stderrShortestLower, u.stderrShortestUpper);
+        detail::sampleSkewness(v, u.skewness, u.stderrSkewness);
+        detail::histogram(v, params_.histogramBins, u.histogramCounts, u.histogramEdges);
         if (params_.keepSamples)
             u.samples = mc.samples;
     }

@@ -1,11 +1,12 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// What the three propagators share: the validated stacked problem of M points measured together (inputs,
-// their square-root covariances, the nominal estimate, the algorithm T as a black box, the linearization),
-// and the Monte Carlo sampling and statistics.
-#ifndef OPENCV_STEREO_UNCERTAINTY_PROPAGATION_PROBLEM_HPP
-#define OPENCV_STEREO_UNCERTAINTY_PROPAGATION_PROBLEM_HPP
+// What the propagators share: the validated stacked problem of M points measured together (inputs, their
+// square-root covariances, the nominal estimate, the algorithm T as a black box) and the function g of the
+// points whose error they estimate. Each propagator is in its own file: linearization_propagator.cpp,
+// unscented_propagator.cpp, monte_carlo_propagator.cpp (with monte_carlo_statistics.hpp).
+#ifndef OPENCV_STEREO_UNCERTAINTY_POINT_SET_PROBLEM_HPP
+#define OPENCV_STEREO_UNCERTAINTY_POINT_SET_PROBLEM_HPP
 
 #include <vector>
 
@@ -77,7 +78,10 @@ public:
 
     int numPoints() const { return M_; }
     bool hasCalibrationError() const { return hasK_; }
+    const Triangulator& triangulator() const { return *tri_; }
+    const ImageFormationModel& model() const { return *model_; }
 
+    const Mat& imagePoints() const { return pBar_; }     //!< p-bar, 2NM x 1
     const Mat& covP() const { return covP_; }            //!< 2NM x 2NM
     const Mat& biasP() const { return biasP_; }          //!< 2NM x 1
     const Mat& covK() const { return covK_; }            //!< numParams x numParams (when hasCalibrationError)
@@ -94,9 +98,6 @@ public:
     (an invalid drawn calibration gives STATUS_INVALID_INPUT). */
     int evaluate(const Mat& p, const Mat& kActive, double* y) const;
 
-    /** dx^/dp (3M x 2NM, block-diagonal) and dx^/dk (3M x numParams; empty without calibration error) at the
-    nominal estimate, by the implicit function theorem (see LinearizationPropagator). */
-    int linearize(Mat& A, Mat& B) const;
 
 private:
     Ptr<Triangulator> tri_;
@@ -110,33 +111,6 @@ private:
     int status_ = STATUS_OK;
 };
 
-/** Draws Monte Carlo samples of a PointSetProblem. Sample s uses the random stream of block s / blockSize
-(a cv::RNG seeded from the seed and the block index) at position s % blockSize, so its value depends on
-(seed, s) only: any split of the work over threads or batches gives the same samples. */
-class MonteCarloSampler
-{
-public:
-    MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize);
-    //! Samples first .. first+count-1 mapped through g: Y (count x q) and ok (count flags), in parallel.
-    void draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const;
-
-private:
-    const PointSetProblem& prob_;
-    uint64 seed_;
-    int blockSize_;
-};
-
-//! Per-component mean, standard deviation and percentile bounds of the good samples: 1 x 4d.
-Mat monteCarloFigures(const Mat& Y, const std::vector<uchar>& ok, double probability);
-
-//! GUM S1 7.9.4: every figure's 2 s / sqrt(h) over the h batches is at most delta.
-bool batchesConverged(const std::vector<Mat>& batchFigures, double delta);
-
-/** Fills e.mean (d x 1), e.covariance, e.monteCarlo from all samples (failed ones counted, not used), in
-sample order. Sets e.status to STATUS_NO_CONVERGENCE when fewer than 2 samples succeeded. */
-void summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                         FunctionEstimate& e);
-
 /** The engine behind every propagator of this module: the estimate of g(y) for a stacked point problem.
 Measurements use it through dynamic_cast on the propagator. */
 class PropagatorCore
@@ -146,6 +120,10 @@ public:
     virtual FunctionEstimate estimate(const PointSetProblem& problem, const VectorFunction& g) const = 0;
 };
 
+//! propagatePoints() of every propagator of the module: the estimate of the identity, reshaped to points.
+PointSetUncertainty propagatePointsWith(const PropagatorCore& core, int method, const Ptr<Triangulator>& triangulator,
+                                        InputArray imagePoints, const InputErrors& errors, InputArray truePoints);
+
 //! The PropagatorCore of a propagator of this module; throws StsNotImplemented for a user's own propagator.
 const PropagatorCore& propagatorCore(const ErrorPropagator& propagator);
 
@@ -153,4 +131,4 @@ const PropagatorCore& propagatorCore(const ErrorPropagator& propagator);
 }  // namespace stereo_uncertainty
 }  // namespace cv
 
-#endif  // OPENCV_STEREO_UNCERTAINTY_PROPAGATION_PROBLEM_HPP
+#endif  // OPENCV_STEREO_UNCERTAINTY_POINT_SET_PROBLEM_HPP

@@ -1,0 +1,181 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// Monte Carlo simulation, the reference method (MonteCarloPropagator in propagation.hpp): the sampler (one
+// cv::RNG per block of samples, thread-count independent), the fixed and the adaptive (GUM S1 7.9) modes; the
+// statistics of the samples are in monte_carlo_statistics.cpp.
+#include "precomp.hpp"
+#include "monte_carlo_statistics.hpp"
+#include "point_set_problem.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+
+namespace {
+
+using detail::PointSetProblem;
+using detail::VectorFunction;
+
+/** Draws Monte Carlo samples of a PointSetProblem. Sample s uses the random stream of block s / blockSize
+(a cv::RNG seeded from the seed and the block index) at position s % blockSize, so its value depends on
+(seed, s) only: any split of the work over threads or batches gives the same samples. */
+class MonteCarloSampler
+{
+public:
+    MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize);
+    //! Samples first .. first+count-1 mapped through g: Y (count x q) and ok (count flags), in parallel.
+    void draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const;
+
+private:
+    const PointSetProblem& prob_;
+    uint64 seed_;
+    int blockSize_;
+};
+
+/** out = mean + L x for a square L (no temporaries: this runs once per Monte Carlo sample). L is the Cholesky
+factor in the usual case but may be full (the eigen fallback of squareRoot), so every column is used. */
+void lowerTriangularAffine(const Mat& mean, const Mat& L, const Mat& x, Mat& out)
+{
+    const int n = L.rows;
+    out.create(n, 1, CV_64F);
+    const double* xv = x.ptr<double>();
+    for (int i = 0; i < n; ++i)
+    {
+        const double* l = L.ptr<double>(i);
+        double acc = mean.at<double>(i);
+        for (int j = 0; j < n; ++j)
+            acc += l[j] * xv[j];
+        out.at<double>(i) = acc;
+    }
+}
+
+//! SplitMix64: well-separated states for the per-block generators from (seed, block).
+uint64 mixSeed(uint64 seed, uint64 block)
+{
+    uint64 z = seed + 0x9E3779B97F4A7C15ULL * (block + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return z ? z : 0x2545F4914F6CDD1DULL;  // cv::RNG treats 0 as "default state"
+}
+
+MonteCarloSampler::MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize)
+    : prob_(problem), seed_(seed), blockSize_(blockSize)
+{
+    // OpenCV 4.6 fills RNG::gaussian's ziggurat tables lazily in unsynchronized statics: fill them here, on one
+    // thread, before the blocks draw in parallel.
+    RNG(1).gaussian(1.0);
+}
+
+void MonteCarloSampler::draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const
+{
+    const int d = 3 * prob_.numPoints();
+    Y.create(count, g.dims(), CV_64F);
+    ok.assign(count, 0);
+    if (count <= 0)
+        return;
+    const int firstBlock = first / blockSize_, lastBlock = (first + count - 1) / blockSize_;
+    const Mat& Lp = prob_.sqrtCovP();
+    const Mat& Lk = prob_.sqrtCovKActive();
+    parallel_for_(Range(firstBlock, lastBlock + 1), [&](const Range& r) {
+        Mat xp(Lp.rows, 1, CV_64F), xk(Lk.rows, 1, CV_64F), p, k;
+        AutoBuffer<double, 48> y(d);
+        for (int b = r.start; b < r.end; ++b)
+        {
+            RNG rng(mixSeed(seed_, (uint64)b));
+            for (int i = 0; i < blockSize_; ++i)
+            {
+                const int s = b * blockSize_ + i;
+                if (s >= first + count)
+                    break;
+                // Always draw, so that sample s has the same value whatever range is requested.
+                for (int a = 0; a < xp.rows; ++a)
+                    xp.at<double>(a) = rng.gaussian(1.0);
+                for (int a = 0; a < xk.rows; ++a)
+                    xk.at<double>(a) = rng.gaussian(1.0);
+                if (s < first)
+                    continue;
+                lowerTriangularAffine(prob_.meanP(), Lp, xp, p);
+                if (xk.rows > 0)
+                    lowerTriangularAffine(prob_.meanKActive(), Lk, xk, k);
+                ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK && g.value(y.data(), Y.ptr<double>(s - first));
+            }
+        }
+    });
+}
+
+const int kMonteCarloBlock = 1024;
+
+void checkMonteCarloParams(const MonteCarloPropagator::Params& p)
+{
+    if (p.numSamples < 2)
+        CV_Error(Error::StsOutOfRange, format("params.numSamples must be >= 2, got %d", p.numSamples));
+    if (!(p.probability > 0 && p.probability < 1))
+        CV_Error(Error::StsOutOfRange, format("params.probability must be in (0, 1), got %g", p.probability));
+    if (!(p.tolerance >= 0 && std::isfinite(p.tolerance)))
+        CV_Error(Error::StsOutOfRange, format("params.tolerance must be >= 0 and finite, got %g", p.tolerance));
+    if (p.tolerance > 0 && p.batchSize < 100)
+        CV_Error(Error::StsOutOfRange, format("params.batchSize must be >= 100 in the adaptive mode, got %d", p.batchSize));
+    if (p.tolerance > 0 && p.maxSamples < 2 * p.batchSize)
+        CV_Error(Error::StsOutOfRange, format("params.maxSamples must be >= 2 batchSize in the adaptive mode, got %d",
+                                              p.maxSamples));
+}
+
+class MonteCarloPropagatorImpl CV_FINAL : public MonteCarloPropagator, public detail::PropagatorCore
+{
+public:
+    explicit MonteCarloPropagatorImpl(const Params& p) : params_(p) {}
+    int method() const CV_OVERRIDE { return METHOD_MONTE_CARLO; }
+    Params getParams() const CV_OVERRIDE { return params_; }
+    String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.MonteCarloPropagator"; }
+
+    PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                        const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    {
+        return detail::propagatePointsWith(*this, METHOD_MONTE_CARLO, triangulator, imagePoints, errors, truePoints);
+    }
+
+    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+    {
+        detail::FunctionEstimate e;
+        MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock);
+        Mat Y;                  // all drawn samples of g
+        std::vector<uchar> ok;  // per sample
+        if (params_.tolerance > 0)
+        {
+            // GUM S1 7.9: batches until 2 s / sqrt(h) <= delta for every figure of the batch results.
+            std::vector<Mat> batchFigures;
+            for (int drawn = 0; drawn + params_.batchSize <= params_.maxSamples;)
+            {
+                Mat Yb;
+                std::vector<uchar> okb;
+                sampler.draw(drawn, params_.batchSize, g, Yb, okb);
+                drawn += params_.batchSize;
+                Y.push_back(Yb);
+                ok.insert(ok.end(), okb.begin(), okb.end());
+                batchFigures.push_back(detail::monteCarloFigures(Yb, okb, params_.probability));
+                if (batchFigures.size() >= 2 && detail::batchesConverged(batchFigures, params_.tolerance))
+                    break;
+            }
+        }
+        else
+            sampler.draw(0, params_.numSamples, g, Y, ok);
+        e.status = detail::summarizeMonteCarlo(Y, ok, params_.probability, params_.keepSamples, e.mean, e.covariance,
+                                               e.monteCarlo);
+        return e;
+    }
+
+private:
+    Params params_;
+};
+
+}  // namespace
+
+Ptr<MonteCarloPropagator> MonteCarloPropagator::create(const MonteCarloPropagator::Params& params)
+{
+    checkMonteCarloParams(params);
+    return makePtr<MonteCarloPropagatorImpl>(params);
+}
+
+}  // namespace stereo_uncertainty
+}  // namespace cv

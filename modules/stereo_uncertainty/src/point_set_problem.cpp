@@ -1,0 +1,200 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "precomp.hpp"
+#include "array_utils.hpp"
+#include "point_set_problem.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+// ---- inputs -------------------------------------------------------------------------------------------
+
+//! Sigma_p of M stacked points from the per-point forms (block-diagonal) or a full 2NM x 2NM matrix.
+static Mat stackedImagePointCov(const Mat& cov, int N, int M)
+{
+    const int n = 2 * N * M;
+    if (M > 1 && cov.rows == n && cov.cols == n)
+        return checkCovariance(cov, n, "errors.imagePointCov", true);
+    const Mat block = expandImagePointCov(cov, N, "errors.imagePointCov");
+    Mat full = Mat::zeros(n, n, CV_64F);
+    for (int j = 0; j < M; ++j)
+        block.copyTo(full(Rect(2 * N * j, 2 * N * j, 2 * N, 2 * N)));
+    return full;
+}
+
+static Mat stackedImagePointBias(const Mat& bias, int N, int M)
+{
+    const int n = 2 * N * M;
+    if (bias.empty())
+        return Mat::zeros(n, 1, CV_64F);
+    const Mat b = toColumnVector(bias, "errors.imagePointBias");
+    if (b.rows != 2 * N && b.rows != n)
+        CV_Error(Error::StsBadSize, format("errors.imagePointBias must have %d (per point) or %d values, got %d", 2 * N, n, b.rows));
+    for (int i = 0; i < b.rows; ++i)
+        if (!std::isfinite(b.at<double>(i)))
+            CV_Error(Error::StsBadArg, format("errors.imagePointBias must be finite, entry %d is %g", i, b.at<double>(i)));
+    return b.rows == n ? b : repeat(b, M, 1);
+}
+
+void PointSetProblem::validate(const Triangulator& tri, int numPoints, const InputErrors& errors)
+{
+    const int N = tri.getModel()->numViews(), np = tri.getModel()->numParams();
+    stackedImagePointCov(errors.imagePointCov, N, numPoints);
+    stackedImagePointBias(errors.imagePointBias, N, numPoints);
+    if (!errors.paramCov.empty())
+        checkCovariance(errors.paramCov, np, "errors.paramCov", false);
+    if (!errors.paramBias.empty())
+    {
+        const Mat b = toColumnVector(errors.paramBias, "errors.paramBias");
+        if (b.rows != np)
+            CV_Error(Error::StsBadSize, format("errors.paramBias must have numParams() = %d values, got %d", np, b.rows));
+        for (int i = 0; i < np; ++i)
+            if (!std::isfinite(b.at<double>(i)))
+                CV_Error(Error::StsBadArg, format("errors.paramBias must be finite, entry %d is %g", i, b.at<double>(i)));
+    }
+}
+
+PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                 const InputErrors& errors, InputArray truePoints)
+    : tri_(triangulator)
+{
+    if (!triangulator)
+        CV_Error(Error::StsNullPtr, "triangulator must not be null");
+    model_ = triangulator->getModel();
+    N_ = model_->numViews();
+    np_ = model_->numParams();
+    const Mat P = toPointMatrix(imagePoints, 2 * N_, "imagePoints");
+    M_ = P.rows;
+    if (M_ < 1)
+        CV_Error(Error::StsBadSize, "imagePoints must hold at least one point");
+    for (int i = 0; i < M_; ++i)
+        for (int c = 0; c < 2 * N_; ++c)
+            if (!std::isfinite(P.at<double>(i, c)))
+                CV_Error(Error::StsBadArg, format("imagePoints must be finite, entry (%d,%d) is %g", i, c, P.at<double>(i, c)));
+    validate(*triangulator, M_, errors);
+    pBar_ = P.reshape(1, 2 * N_ * M_).clone();
+    covP_ = stackedImagePointCov(errors.imagePointCov, N_, M_);
+    biasP_ = stackedImagePointBias(errors.imagePointBias, N_, M_);
+    meanP_ = pBar_ + biasP_;
+    sqrtCovP_ = squareRoot(covP_);
+
+    Mat k0;
+    model_->getParams(k0);
+    biasK_ = errors.paramBias.empty() ? Mat::zeros(np_, 1, CV_64F) : toColumnVector(errors.paramBias, "errors.paramBias");
+    kMean_ = k0 + biasK_;
+    hasK_ = !errors.paramCov.empty() || countNonZero(biasK_ != 0) > 0;
+    covK_ = errors.paramCov.empty() ? Mat::zeros(np_, np_, CV_64F)
+                                    : checkCovariance(errors.paramCov, np_, "errors.paramCov", false);
+    for (int i = 0; i < np_; ++i)
+        if (covK_.at<double>(i, i) > 0)
+            active_.push_back(i);
+    const int mk = (int)active_.size();
+    Mat covKActive(mk, mk, CV_64F);
+    meanKActive_.create(mk, 1, CV_64F);
+    for (int a = 0; a < mk; ++a)
+    {
+        meanKActive_.at<double>(a) = kMean_.at<double>(active_[a]);
+        for (int b = 0; b < mk; ++b)
+            covKActive.at<double>(a, b) = covK_.at<double>(active_[a], active_[b]);
+    }
+    sqrtCovK_ = mk > 0 ? squareRoot(covKActive) : Mat(0, 0, CV_64F);
+
+    triMean_ = countNonZero(biasK_ != 0) > 0
+                   ? Triangulator::create(model_->withParams(kMean_), tri_->getImagePointCov(), tri_->getParams())
+                   : tri_;
+
+    // The nominal estimate T(p-bar, k-bar): the linearization point and the start of every other solve.
+    nominal_.create(M_, 3, CV_64F);
+    for (int j = 0; j < M_ && status_ == STATUS_OK; ++j)
+    {
+        Vec3d x;
+        status_ = tri_->triangulatePoint(pBar_.ptr<double>() + 2 * N_ * j, x);
+        for (int a = 0; a < 3; ++a)
+            nominal_.at<double>(j, a) = x[a];
+    }
+    if (!truePoints.empty())
+    {
+        reference_ = toPointMatrix(truePoints, 3, "truePoints");
+        if (reference_.rows != M_)
+            CV_Error(Error::StsBadSize, format("truePoints must have one row per image point row (%d), got %d", M_,
+                                               reference_.rows));
+    }
+    else
+        reference_ = nominal_;
+}
+
+PointSetUncertainty PointSetProblem::emptyResult(int method) const
+{
+    PointSetUncertainty u;
+    u.method = method;
+    u.status = status_;
+    return u;
+}
+
+// ---- the algorithm T as a black box -------------------------------------------------------------------
+
+int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y) const
+{
+    Ptr<Triangulator> tri = triMean_;
+    if (!active_.empty())
+    {
+        Mat k = kMean_.clone();
+        for (size_t a = 0; a < active_.size(); ++a)
+            k.at<double>(active_[a]) = kActive.at<double>((int)a);
+        try
+        {
+            tri = Triangulator::create(model_->withParams(k), tri_->getImagePointCov(), tri_->getParams());
+        }
+        catch (const cv::Exception&)
+        {
+            return STATUS_INVALID_INPUT;  // a drawn calibration that is not a valid model (e.g. a negative focal length)
+        }
+    }
+    for (int j = 0; j < M_; ++j)
+    {
+        const Vec3d x0(nominal_.at<double>(j, 0), nominal_.at<double>(j, 1), nominal_.at<double>(j, 2));
+        Vec3d x;
+        const int st = tri->triangulatePoint(p.ptr<double>() + 2 * N_ * j, x, &x0);
+        if (st != STATUS_OK)
+            return st;
+        y[3 * j] = x[0];
+        y[3 * j + 1] = x[1];
+        y[3 * j + 2] = x[2];
+    }
+    return STATUS_OK;
+}
+
+// ---- the propagators' common path -------------------------------------------------------------------
+
+//! propagatePoints() of every propagator of the module: the estimate of the identity, reshaped to points.
+PointSetUncertainty propagatePointsWith(const PropagatorCore& core, int method, const Ptr<Triangulator>& tri,
+                                        InputArray imagePoints, const InputErrors& errors, InputArray truePoints)
+{
+    const PointSetProblem prob(tri, imagePoints, errors, truePoints);
+    PointSetUncertainty u = prob.emptyResult(method);
+    if (u.status != STATUS_OK)
+        return u;
+    const FunctionEstimate e = core.estimate(prob, IdentityFunction(3 * prob.numPoints()));
+    u.status = e.status;
+    u.monteCarlo = e.monteCarlo;
+    if (e.status != STATUS_OK)
+        return u;
+    u.mean = e.mean.reshape(1, prob.numPoints()).clone();
+    u.bias = u.mean - prob.reference();
+    u.covariance = e.covariance;
+    return u;
+}
+
+const PropagatorCore& propagatorCore(const ErrorPropagator& propagator)
+{
+    const PropagatorCore* core = dynamic_cast<const PropagatorCore*>(&propagator);
+    if (!core)
+        CV_Error(Error::StsNotImplemented, "propagator must be one of the module's (LinearizationPropagator, "
+                                           "UnscentedPropagator, MonteCarloPropagator)");
+    return *core;
+}
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv

@@ -1,0 +1,147 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The scaled unscented transform, eq. (12)-(14) of Gorevoy et al. 2018 (UnscentedPropagator in
+// propagation.hpp): the symmetric 2m+1 sigma points of the random part of (p, k), each triangulated by the
+// algorithm T and mapped through the function g of the points, then the weighted mean and covariance.
+#include "precomp.hpp"
+#include "array_utils.hpp"
+#include "point_set_problem.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+
+namespace {
+
+void checkUnscentedParams(const UnscentedPropagator::Params& p)
+{
+    if (!(std::isfinite(p.alpha) && p.alpha > 0))
+        CV_Error(Error::StsOutOfRange, format("params.alpha must be positive and finite, got %g", p.alpha));
+    if (!std::isfinite(p.beta))
+        CV_Error(Error::StsOutOfRange, format("params.beta must be finite, got %g", p.beta));
+    if (!std::isfinite(p.kappa))
+        CV_Error(Error::StsOutOfRange, format("params.kappa must be finite, got %g", p.kappa));
+}
+
+//! lambda and the weights of eq. (12) for dimension m; throws when m + lambda <= 0.
+void unscentedWeights(const UnscentedPropagator::Params& p, int m, double& lambda, std::vector<double>& wm,
+                      std::vector<double>& wc)
+{
+    lambda = p.alpha * p.alpha * (m + p.kappa) - m;
+    if (!(m + lambda > 0))
+        CV_Error(Error::StsOutOfRange,
+                 format("m + lambda = alpha^2 (m + kappa) must be positive, got %g (m = %d, alpha = %g, kappa = %g)",
+                        m + lambda, m, p.alpha, p.kappa));
+    wm.assign(2 * m + 1, 1.0 / (2 * (m + lambda)));
+    wc = wm;
+    wm[0] = lambda / (m + lambda);
+    wc[0] = wm[0] + (1 - p.alpha * p.alpha + p.beta);
+}
+
+class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator, public detail::PropagatorCore
+{
+public:
+    explicit UnscentedPropagatorImpl(const Params& p) : params_(p) {}
+    int method() const CV_OVERRIDE { return METHOD_UNSCENTED; }
+    Params getParams() const CV_OVERRIDE { return params_; }
+    String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.UnscentedPropagator"; }
+
+    void sigmaPoints(InputArray mean, InputArray cov, OutputArray points, OutputArray weightsMean,
+                     OutputArray weightsCov) const CV_OVERRIDE
+    {
+        const Mat mu = detail::toColumnVector(mean, "mean");
+        const int m = mu.rows;
+        if (m < 1)
+            CV_Error(Error::StsBadSize, "mean must have at least one component");
+        const Mat S = detail::checkCovariance(cov, m, "cov", false);
+        double lambda;
+        std::vector<double> wm, wc;
+        unscentedWeights(params_, m, lambda, wm, wc);
+        const Mat L = detail::squareRoot(S) * std::sqrt(m + lambda);
+        points.create(2 * m + 1, m, CV_64F);
+        Mat X = points.getMat();
+        for (int l = 0; l < 2 * m + 1; ++l)
+            X.row(l) = mu.t();
+        for (int j = 0; j < m; ++j)
+        {
+            X.row(1 + j) += L.col(j).t();
+            X.row(1 + m + j) -= L.col(j).t();
+        }
+        Mat(wm).copyTo(weightsMean);
+        Mat(wc).copyTo(weightsCov);
+    }
+
+    PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                        const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    {
+        return detail::propagatePointsWith(*this, METHOD_UNSCENTED, triangulator, imagePoints, errors, truePoints);
+    }
+
+    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+    {
+        detail::FunctionEstimate e;
+        // The random vector: all image coordinates, and the calibration parameters of non-zero variance.
+        const Mat& Lp = prob.sqrtCovP();
+        const Mat& Lk = prob.sqrtCovKActive();
+        const int mp = Lp.rows, mk = Lk.rows, m = mp + mk;
+        double lambda;
+        std::vector<double> wm, wc;
+        unscentedWeights(params_, m, lambda, wm, wc);
+        const double scale = std::sqrt(m + lambda);
+        const int L = 2 * m + 1, q = g.dims();
+        Mat G(L, q, CV_64F);
+        std::vector<int> st(L, STATUS_OK);
+        parallel_for_(Range(0, L), [&](const Range& r) {
+            Mat p, kActive;
+            AutoBuffer<double, 48> y(3 * prob.numPoints());
+            for (int l = r.start; l < r.end; ++l)
+            {
+                p = prob.meanP().clone();
+                kActive = prob.meanKActive().clone();
+                if (l > 0)
+                {
+                    const int j = (l - 1) % m;
+                    const double sign = l <= m ? 1.0 : -1.0;
+                    if (j < mp)
+                        p += sign * scale * Lp.col(j);
+                    else
+                        kActive += sign * scale * Lk.col(j - mp);
+                }
+                st[l] = prob.evaluate(p, kActive, y.data());
+                if (st[l] == STATUS_OK && !g.value(y.data(), G.ptr<double>(l)))
+                    st[l] = STATUS_INVALID_INPUT;
+            }
+        });
+        for (int l = 0; l < L; ++l)
+            if (st[l] != STATUS_OK)
+            {
+                e.status = st[l];
+                return e;
+            }
+        Mat mean = Mat::zeros(1, q, CV_64F), cov = Mat::zeros(q, q, CV_64F);
+        for (int l = 0; l < L; ++l)
+            mean += wm[l] * G.row(l);
+        for (int l = 0; l < L; ++l)
+        {
+            const Mat d = G.row(l) - mean;
+            cov += wc[l] * (d.t() * d);
+        }
+        e.mean = mean.t();
+        e.covariance = 0.5 * (cov + cov.t());
+        return e;
+    }
+
+private:
+    Params params_;
+};
+
+}  // namespace
+
+Ptr<UnscentedPropagator> UnscentedPropagator::create(const UnscentedPropagator::Params& params)
+{
+    checkUnscentedParams(params);
+    return makePtr<UnscentedPropagatorImpl>(params);
+}
+
+}  // namespace stereo_uncertainty
+}  // namespace cv

@@ -1,22 +1,12 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 #include "precomp.hpp"
+#include "ray_geometry.hpp"
 #include "triangulation_problem.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
-
-//! Orthonormal basis (rows) of the plane perpendicular to the unit vector v.
-static Matx23d perpendicularBasis(const Vec3d& v)
-{
-    // Cross with the coordinate axis least aligned with v: well conditioned for every v.
-    const double ax = std::abs(v[0]), ay = std::abs(v[1]), az = std::abs(v[2]);
-    const Vec3d a = (ax <= ay && ax <= az) ? Vec3d(1, 0, 0) : (ay <= az ? Vec3d(0, 1, 0) : Vec3d(0, 0, 1));
-    const Vec3d e1 = normalize(v.cross(a));
-    const Vec3d e2 = v.cross(e1);
-    return Matx23d(e1[0], e1[1], e1[2], e2[0], e2[1], e2[2]);
-}
 
 int TriangulationProblem::init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
                                bool withParamJacobians)
@@ -52,24 +42,10 @@ int TriangulationProblem::init(const ImageFormationModel& model, int cost, const
 
 int TriangulationProblem::midpoint(Vec3d& x) const
 {
-    // sum_i (I - v_i v_i^T)(x - c_i) = 0
-    Matx33d A = Matx33d::zeros();
-    Vec3d b(0, 0, 0);
+    ClosestPointToRays closest;
     for (const ViewRay& r : rays_)
-    {
-        const Matx33d Pi = Matx33d::eye() - r.v * r.v.t();
-        A += Pi;
-        b += Pi * r.c;
-    }
-    Matx31d w;
-    Matx33d U, Vt;
-    SVD::compute(A, w, U, Vt);
-    // For two rays at angle theta the smallest singular value is about theta^2/2 (largest ~2): 1e-12 means
-    // theta below 1.4e-6 rad, where the point is not determined.
-    if (!(w(2) > 1e-12 * w(0)))
-        return STATUS_PARALLEL_RAYS;
-    x = A.solve(b, DECOMP_CHOLESKY);
-    return STATUS_OK;
+        closest.add(r.c, r.v);
+    return closest.solve(x) ? STATUS_OK : STATUS_PARALLEL_RAYS;
 }
 
 bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const

@@ -1,0 +1,63 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The geometry of rays (c, v) that the triangulation and the prism's ray aiming share, with one convention:
+// the orthonormal basis of the plane perpendicular to a ray, and the least-squares point closest to rays.
+#ifndef OPENCV_STEREO_UNCERTAINTY_RAY_GEOMETRY_HPP
+#define OPENCV_STEREO_UNCERTAINTY_RAY_GEOMETRY_HPP
+
+#include "opencv2/core.hpp"
+#include "opencv2/stereo_uncertainty/models.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+/** Orthonormal basis (the rows e1, e2) of the plane perpendicular to the unit vector v, right-handed with v
+(e1 x e2 = v): e1 = normalize(v x a) with a the coordinate axis least aligned with v (well conditioned for
+every v), e2 = v x e1. */
+inline Matx23d perpendicularBasis(const Vec3d& v)
+{
+    const double ax = std::abs(v[0]), ay = std::abs(v[1]), az = std::abs(v[2]);
+    const Vec3d a = (ax <= ay && ax <= az) ? Vec3d(1, 0, 0) : (ay <= az ? Vec3d(0, 1, 0) : Vec3d(0, 0, 1));
+    const Vec3d e1 = normalize(v.cross(a));
+    const Vec3d e2 = v.cross(e1);
+    return Matx23d(e1[0], e1[1], e1[2], e2[0], e2[1], e2[2]);
+}
+
+/** Accumulates the normal equations of the least-squares point x closest to rays (c_i, v_i), unit v_i:
+sum_i (I - v_i v_i^T)(x - c_i) = 0, i.e. A x = b with A = sum_i (I - v_i v_i^T), b = sum_i (I - v_i v_i^T) c_i. */
+class ClosestPointToRays
+{
+public:
+    void add(const Vec3d& c, const Vec3d& v)
+    {
+        const Matx33d P = Matx33d::eye() - v * v.t();
+        A_ += P;
+        b_ += P * c;
+    }
+
+    /** The point, or false when it is not determined (fewer than two rays not parallel): the smallest singular
+    value of A below 1e-12 of the largest. For two rays at angle theta it is about theta^2/2 (the largest ~2):
+    1e-12 means theta below 1.4e-6 rad. */
+    bool solve(Vec3d& x) const
+    {
+        Matx31d w;
+        Matx33d U, Vt;
+        SVD::compute(A_, w, U, Vt);
+        if (!(w(2) > 1e-12 * w(0)))
+            return false;
+        x = A_.solve(b_, DECOMP_CHOLESKY);
+        return true;
+    }
+
+private:
+    Matx33d A_ = Matx33d::zeros();
+    Vec3d b_ = Vec3d(0, 0, 0);
+};
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_RAY_GEOMETRY_HPP

@@ -30,6 +30,8 @@ check_json "$WORK/endo.json" && pass "paper-endoscope point" || fail "paper-endo
 grep -q "calibration_error: 1" "$WORK/calib.yml" && pass "calibration error from the file" || fail "calibration error flag"
 
 expect_error "point behind the cameras" "not seen by view 1 \(behind_view\)" "$TOOL" point --point 0,0,-100 --output "$WORK/out.json"
+expect_error "point beyond the distortion's fold (stereo_calib)" "not seen by view 1 \(distortion_fold\)" "$TOOL" point \
+  --calib "$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml" --point 50,0,15 --output "$WORK/out.json"
 expect_error "point outside the images" "outside_image" "$TOOL" point --point 5000,0,1000 --output "$WORK/out.json"
 expect_error "bad method" "--method" "$TOOL" point --point 0,0,2000 --method bogus --output "$WORK/out.json"
 expect_error "bad probability" "--probability" "$TOOL" point --point 0,0,2000 --probability 1.5 --output "$WORK/out.json"

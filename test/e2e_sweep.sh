@@ -21,6 +21,19 @@ for r in rows:
     assert r["status"] == "ok", r["status"]
     assert float(r["interval_unscented_lower"]) <= float(r["unscented_mean"]) <= float(r["interval_unscented_upper"]), r
 PY
+# OpenCV's stereo_calib rig (CALIB_RATIONAL_MODEL, lengths in squares): beyond the fold radius of its
+# distortion (x/z > 1.165 in view 0) every cell has its own status, and the field of x-frac stops before it.
+SC="$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml"
+"$TOOL" sweep --calib "$SC" --z 15 --x 18,27,50 --method linear,unscented --output "$WORK/fold.csv"
+"$TOOL" sweep --calib "$SC" --z 10,15,30 --x-frac -0.99,0,0.99 --method linear --output "$WORK/field.csv"
+python3 - "$WORK/fold.csv" "$WORK/field.csv" <<'PY' && pass "stereo_calib: folded cells are distortion_fold, the field is inside the fold radius" || fail "stereo_calib fold"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert [r["status"] for r in rows] == ["distortion_fold"] * 3, [r["status"] for r in rows]
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert len(rows) == 9 and all(r["status"] == "ok" for r in rows), [r["status"] for r in rows]
+assert all(abs(float(r["x"])) / float(r["z"]) < 1.165 for r in rows), rows
+PY
 expect_error "unknown grid" "--grid" "$TOOL" sweep --grid cubes --z 1000 --output "$WORK/out.csv"
 expect_error "bad range" "--z" "$TOOL" sweep --z 3000:1000:100 --output "$WORK/out.csv"
 expect_error "segment method on points" "--method" "$TOOL" sweep --z 1000 --method ellipsoid --output "$WORK/out.csv"

@@ -21,6 +21,7 @@ String statusName(int status)
     case STATUS_WRONG_CHANNEL: return "wrong_channel";
     case STATUS_PARALLEL_RAYS: return "parallel_rays";
     case STATUS_INVALID_INPUT: return "invalid_input";
+    case STATUS_DISTORTION_FOLD: return "distortion_fold";
     default: return "unknown";
     }
 }

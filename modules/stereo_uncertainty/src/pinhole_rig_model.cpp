@@ -28,6 +28,11 @@ const int kUndistortMaxIter = 50;
 //! An undistortion iterate with |x| + |y| beyond this (normalized coordinates, i.e. ~90 deg off axis) diverged.
 const double kUndistortMaxNorm = 1e6;
 
+//! The fold radius is bracketed on a grid of incidence angles atan(r) of this step (rad, 0.25 deg) up to kFoldMaxAngle.
+const double kFoldAngleStep = CV_PI / 720;
+//! Beyond this incidence angle (rad, 89.75 deg; r = 229) a distortion that has not folded counts as monotonic.
+const double kFoldMaxAngle = CV_PI / 2 - kFoldAngleStep;
+
 const char* const kDistNames[kMaxDistCoeffs] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5",
                                                 "k6", "s1", "s2", "s3", "s4", "taux", "tauy"};
 
@@ -53,6 +58,10 @@ struct View
     int offset = 0;          //!< index of p.fx in k
     bool rational = false;   //!< any of k4 k5 k6 nonzero
     bool tilted = false;     //!< taux or tauy nonzero
+    bool nonRadial = false;  //!< any of p1 p2 s1 s2 s3 s4 nonzero
+    bool checkFold = false;  //!< check the fold per point too (det of the Jacobian): nonRadial, or a radial part that may fold
+    double foldR2 = 0;       //!< r^2 (undistorted, normalized) where the radial distortion folds; +inf if never
+    double foldRd = 0;       //!< the distorted radius there (+inf at a pole of the rational factor)
     Matx33d R;               //!< Rodrigues(rvec)
     Matx33d dR[3];           //!< dR/drx, dR/dry, dR/drz
     Vec3d centre;            //!< -R^T t, world frame, mm
@@ -117,6 +126,72 @@ inline Vec2d distortionPartial(int i, const DistTerms& d)
     case 10: return Vec2d(0, d.r2);
     default: return Vec2d(0, d.r4);
     }
+}
+
+/** The squared radius s* = r*^2 (undistorted, normalized) up to which the radial part of the distortion,
+r -> r_d(r) = r N(r^2) / D(r^2) with N = 1 + k1 s + k2 s^2 + k3 s^3 and D = 1 + k4 s + k5 s^2 + k6 s^3, is
+one-to-one, and r_d(r*) in rd. Folding starts at the first s > 0 where D vanishes (a pole of the rational
+factor: r_d jumps from +inf to -inf) or where dr_d/dr = P(s) / D(s)^2 vanishes,
+P(s) = N D + 2 s (N' D - N D') (the first maximum of r_d). Both D and P are 1 at s = 0, so s* is the first
+sign change of min(D, P): bracketed on a grid of incidence angles, then bisected.
+A fold narrower than the grid step may be missed here; the per-point Jacobian check of projectPoint() and
+backprojectPoint() still rejects points inside it. +inf when the radial distortion is monotonic up to
+kFoldMaxAngle (always when no coefficient of D and P is negative; mayFold is false only then). */
+double radialFoldR2(const double* k, double& rd, bool& mayFold)
+{
+    const double k1 = k[0], k2 = k[1], k3 = k[4], k4 = k[5], k5 = k[6], k6 = k[7];
+    rd = std::numeric_limits<double>::infinity();
+    mayFold = false;
+    // P's coefficients; Descartes' rule of signs: no negative coefficient, no positive root.
+    const double n[4] = {1, k1, k2, k3}, dn[4] = {1, k4, k5, k6};
+    double pc[7] = {0, 0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            pc[i + j] += n[i] * dn[j] * (1 + 2 * i - 2 * j);  // s^(i+j) terms of N D + 2s(N'D - N D')
+    bool anyNegative = false;
+    for (int i = 0; i < 7; ++i)
+        anyNegative = anyNegative || pc[i] < 0;
+    for (int i = 0; i < 4; ++i)
+        anyNegative = anyNegative || dn[i] < 0;
+    if (!anyNegative)
+        return std::numeric_limits<double>::infinity();
+    mayFold = true;
+    const auto monotonic = [&](double s) {
+        const double D = 1 + s * (k4 + s * (k5 + s * k6));
+        double P = pc[6];
+        for (int i = 5; i >= 0; --i)
+            P = P * s + pc[i];
+        return D > 0 && P > 0;
+    };
+    // r^2 = tan^2 of the grid's incidence angles, computed once (thread-safe static initialization).
+    static const std::vector<double> grid = [] {
+        std::vector<double> g;
+        for (int i = 1; i * kFoldAngleStep <= kFoldMaxAngle + 1e-12; ++i)
+            g.push_back(std::pow(std::tan(i * kFoldAngleStep), 2));
+        return g;
+    }();
+    double lo = 0, hi = -1;
+    for (const double s : grid)
+    {
+        if (!monotonic(s))
+        {
+            hi = s;
+            break;
+        }
+        lo = s;
+    }
+    if (hi < 0)
+        return std::numeric_limits<double>::infinity();
+    // 48 halvings shrink the bracket (one grid step) by 2^-48: to ~1e-16 of s at 45 deg, ~2e-15 at 89 deg.
+    for (int it = 0; it < 48; ++it)
+    {
+        const double mid = 0.5 * (lo + hi);
+        (monotonic(mid) ? lo : hi) = mid;
+    }
+    const double D = 1 + lo * (k4 + lo * (k5 + lo * k6));
+    if (1 + hi * (k4 + hi * (k5 + hi * k6)) > 0)  // a maximum, not a pole: r_d there is finite
+        rd = std::sqrt(lo) * (1 + lo * (k1 + lo * (k2 + lo * k3))) / D;
+    return lo;
 }
 
 /** Dehomogenized homography h(a) = (q0/q2, q1/q2), q = H (a0, a1, 1); its Jacobian d h/d a if J. */
@@ -280,6 +355,10 @@ View makeView(const ViewParams& p, int offset)
     V.offset = offset;
     V.rational = p.k[5] != 0 || p.k[6] != 0 || p.k[7] != 0;
     V.tilted = p.k[12] != 0 || p.k[13] != 0;
+    V.nonRadial = p.k[2] != 0 || p.k[3] != 0 || p.k[8] != 0 || p.k[9] != 0 || p.k[10] != 0 || p.k[11] != 0;
+    bool radialMayFold = false;
+    V.foldR2 = radialFoldR2(p.k, V.foldRd, radialMayFold);
+    V.checkFold = V.nonRadial || radialMayFold;
     Matx33d R;
     Matx<double, 3, 9> dRdr;
     Rodrigues(p.rvec, R, dRdr);  // dRdr(k, 3*i + j) = dR(i,j)/dr_k
@@ -386,6 +465,7 @@ public:
     bool hasExplicitForward() const CV_OVERRIDE { return true; }
     int numParams() const CV_OVERRIDE { return numParams_; }
     int paramOffset(int view) const CV_OVERRIDE { return viewAt(view).offset; }
+    double distortionFoldRadius(int view) const CV_OVERRIDE { return std::sqrt(viewAt(view).foldR2); }
     bool empty() const CV_OVERRIDE { return views_.empty(); }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.PinholeRigModel"; }
 
@@ -501,17 +581,25 @@ public:
         if (!(xc[2] > 0))
             return STATUS_BEHIND_VIEW;
         const double iz = 1. / xc[2];
-        const double x = xc[0] * iz, y = xc[1] * iz;
+        const double x = xc[0] * iz, y = xc[1] * iz, r2 = x * x + y * y;
+        if (!std::isfinite(r2))
+            return STATUS_BEHIND_VIEW;  // x/z overflowed: the point is (numerically) in the plane z = 0
+        if (!(r2 < V.foldR2))
+            return STATUS_DISTORTION_FOLD;  // beyond the radius where the radial distortion folds over
         const bool needJ = dPoint || dParams;
         DistTerms d;
         Matx22d Jd;
-        distort(V, x, y, d, needJ ? &Jd : 0);
+        distort(V, x, y, d, needJ || V.checkFold ? &Jd : 0);
+        if (V.checkFold && !(Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0) > 0))
+            return STATUS_DISTORTION_FOLD;  // the tangential / thin-prism terms (or a fold the grid missed) fold the image here
         double xd = d.xd0, yd = d.yd0;
         Vec3d q(d.xd0, d.yd0, 1);
         Matx22d Jt = Matx22d::eye();
         if (V.tilted)
         {
             const Vec2d h = applyHomography(V.tilt, d.xd0, d.yd0, q, needJ ? &Jt : 0);
+            if (!(q[2] > 0))
+                return STATUS_DISTORTION_FOLD;  // the tilt's homography maps the point through infinity
             xd = h[0];
             yd = h[1];
         }
@@ -584,12 +672,26 @@ public:
         {
             Vec3d qi;
             const Vec2d a = applyHomography(V.invTilt, xd, yd, qi, needJ ? &Jti : 0);
+            if (!(qi[2] > 0))
+                return STATUS_DISTORTION_FOLD;  // the image of no point in front of the tilted sensor
             xd0 = a[0];
             yd0 = a[1];
         }
-        // 3. undo the distortion: Newton's method on D(x, y) = (xd0, yd0), started at (xd0, yd0)
+        // A purely radial distortion maps the disc r < r* one-to-one onto the disc of radius r_d(r*): a pixel
+        // outside it is the image of no direction on the branch that contains the image centre.
+        const double rd2 = xd0 * xd0 + yd0 * yd0;
+        if (!V.nonRadial && !(rd2 < V.foldRd * V.foldRd))
+            return STATUS_DISTORTION_FOLD;
+        // 3. undo the distortion: Newton's method on D(x, y) = (xd0, yd0), started at (xd0, yd0) (pulled
+        // inside the disc r < r* if needed) and kept inside it by halving any step that leaves it.
         const double tol = std::max(V.undistortTol, 8 * DBL_EPSILON * (1 + std::abs(xd0) + std::abs(yd0)));
         double x = xd0, y = yd0;
+        if (!(rd2 < V.foldR2))
+        {
+            const double shrink = std::sqrt(0.5 * V.foldR2 / rd2);
+            x *= shrink;
+            y *= shrink;
+        }
         DistTerms d;
         Matx22d Jd;
         bool converged = false;
@@ -605,16 +707,25 @@ public:
             const double det = Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0);
             if (!(std::abs(det) > 0))
                 break;
-            x -= (Jd(1, 1) * ex - Jd(0, 1) * ey) / det;
-            y -= (Jd(0, 0) * ey - Jd(1, 0) * ex) / det;
+            double sx = (Jd(1, 1) * ex - Jd(0, 1) * ey) / det, sy = (Jd(0, 0) * ey - Jd(1, 0) * ex) / det;
+            for (int h = 0; h < 60 && !((x - sx) * (x - sx) + (y - sy) * (y - sy) < V.foldR2); ++h)
+            {
+                sx *= 0.5;
+                sy *= 0.5;
+            }
+            x -= sx;
+            y -= sy;
             if (!(std::abs(x) + std::abs(y) <= kUndistortMaxNorm))
                 break;  // diverged (or NaN)
         }
-        // Accept only the branch of the distortion that contains the image centre: the map must keep its
-        // orientation (det > 0) and not fold the point through the axis (radial factor > 0).
-        const double detD = Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0);
-        if (!converged || !(detD > 0) || !(d.g > 0))
+        if (!converged)
             return STATUS_NO_CONVERGENCE;
+        // Accept only the branch of the distortion that contains the image centre: inside the fold radius, the
+        // map keeps its orientation (det > 0, which the tangential / thin-prism terms may break) and does not
+        // fold the point through the axis (radial factor > 0).
+        const double detD = Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0);
+        if (!(x * x + y * y < V.foldR2) || !(detD > 0) || !(d.g > 0))
+            return STATUS_DISTORTION_FOLD;
         // 4. the ray
         const Matx33d Rt = V.R.t();
         const Vec3d w = Rt * Vec3d(x, y, 1);

@@ -444,7 +444,7 @@ Ptr<PinholeRigModel> stronglyDistortedView()
                                             std::vector<Mat>{Mat::zeros(3, 1, CV_64F)});
 }
 
-TEST(StereoUncertainty_PinholeRigModel, noConvergenceBeyondTheFoldOfStrongDistortion)
+TEST(StereoUncertainty_PinholeRigModel, backprojectBeyondTheFoldOfStrongDistortionIsDistortionFold)
 {
     const Ptr<PinholeRigModel> rig = stronglyDistortedView();
     RNG rng(99);
@@ -454,18 +454,18 @@ TEST(StereoUncertainty_PinholeRigModel, noConvergenceBeyondTheFoldOfStrongDistor
         const double rd = rng.uniform(0.56, 3.0), phi = rng.uniform(0., 2 * CV_PI);
         far.push_back(Point2d(500 + 1000 * rd * std::cos(phi), 500 + 1000 * rd * std::sin(phi)));
         Ray ray;
-        EXPECT_EQ(rig->backprojectPoint(0, Vec2d(far.back().x, far.back().y), ray), STATUS_NO_CONVERGENCE)
+        EXPECT_EQ(rig->backprojectPoint(0, Vec2d(far.back().x, far.back().y), ray), STATUS_DISTORTION_FOLD)
             << "rd " << rd << " phi " << phi;
     }
-    // Along an axis Newton's method cycles between r = 0 and r = 1 for rd = 1.
+    // Along an axis Newton's method from the distorted point would cycle between r = 0 and r = 1 for rd = 1.
     Ray ray;
-    EXPECT_EQ(rig->backprojectPoint(0, Vec2d(1500, 500), ray), STATUS_NO_CONVERGENCE);
+    EXPECT_EQ(rig->backprojectPoint(0, Vec2d(1500, 500), ray), STATUS_DISTORTION_FOLD);
     // The batch call reports the status and NaN rays.
     Mat c, v, status;
     rig->backproject(0, far, c, v, status);
     for (int i = 0; i < (int)far.size(); ++i)
     {
-        EXPECT_EQ(status.at<int>(i), STATUS_NO_CONVERGENCE);
+        EXPECT_EQ(status.at<int>(i), STATUS_DISTORTION_FOLD);
         EXPECT_TRUE(std::isnan(v.at<double>(i, 0)));
     }
 }
@@ -488,6 +488,167 @@ TEST(StereoUncertainty_PinholeRigModel, strongDistortionBelowTheFoldRoundTrips)
         maxErr = std::max(maxErr, cv::norm(p - uv));
     }
     EXPECT_LE(maxErr, kRoundTripTolPx);
+}
+
+// ---- distortion fold-over ------------------------------------------------------------------------------
+
+// The fold radius r* is bisected to adjacent doubles in r^2: relative 1e-16 in r, plus the rounding of the
+// polynomials near their root (a few ulps over |dP/ds| ~ 1). 1e-12 leaves a wide margin and still catches a
+// wrong root.
+const double kFoldRadiusRelTol = 1e-12;
+
+Ptr<PinholeRigModel> singleView(const Mat& D, const Size& size = Size(1000, 1000))
+{
+    return PinholeRigModel::createMultiView(std::vector<Mat>{Mat(Matx33d(1000, 0, 500, 0, 1000, 500, 0, 0, 1))},
+                                            std::vector<Mat>{D}, std::vector<Size>{size},
+                                            std::vector<Mat>{Mat::zeros(3, 1, CV_64F)},
+                                            std::vector<Mat>{Mat::zeros(3, 1, CV_64F)});
+}
+
+TEST(StereoUncertainty_PinholeRigModel, foldRadiusInClosedForm)
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    // k1 = -0.5: r_d = r (1 - r^2/2) peaks where 1 - 1.5 r^2 = 0.
+    EXPECT_NEAR(stronglyDistortedView()->distortionFoldRadius(0), std::sqrt(2. / 3), kFoldRadiusRelTol);
+    // k1 = -0.5, k2 = 0.1: dr_d/dr = 1 - 1.5 r^2 + 0.5 r^4 = 0.5 (r^2 - 1)(r^2 - 2): the first maximum at r = 1.
+    EXPECT_NEAR(singleView((Mat_<double>(1, 4) << -0.5, 0.1, 0, 0))->distortionFoldRadius(0), 1, kFoldRadiusRelTol);
+    // k3 = -0.1 alone: dr_d/dr = 1 - 0.7 r^6.
+    EXPECT_NEAR(singleView((Mat_<double>(1, 5) << 0, 0, 0, 0, -0.1))->distortionFoldRadius(0),
+                std::pow(1 / 0.7, 1. / 6), kFoldRadiusRelTol);
+    // stereo_calib.cpp's rational model (k1, k2, k6; k3 = k4 = k5 = 0): the numerator is still positive where
+    // 1 + k6 r^6 vanishes, so r_d grows to +inf at that pole, r* = (-1/k6)^(1/6) (1.1652 and 1.3131).
+    const Ptr<PinholeRigModel> sc = su_test::stereoCalibRig();
+    for (int view = 0; view < 2; ++view)
+    {
+        const Mat D = sc->distCoeffs(view);
+        ASSERT_EQ(D.cols, 14);
+        const double k1 = D.at<double>(0), k2 = D.at<double>(1), k6 = D.at<double>(7);
+        const double pole = std::pow(-1 / k6, 1. / 6), s = pole * pole;
+        ASSERT_GT(1 + k1 * s + k2 * s * s, 0);
+        EXPECT_NEAR(sc->distortionFoldRadius(view), pole, kFoldRadiusRelTol * pole) << "view " << view;
+    }
+    EXPECT_NEAR(sc->distortionFoldRadius(0), 1.1652, 1e-4);
+    EXPECT_NEAR(sc->distortionFoldRadius(1), 1.3131, 1e-4);
+    // Monotonic distortions never fold: the paper rig (k1 = 0.1), none, tangential terms only (radially none).
+    EXPECT_EQ(paperRig()->distortionFoldRadius(1), inf);
+    EXPECT_EQ(singleView(Mat())->distortionFoldRadius(0), inf);
+    EXPECT_EQ(singleView((Mat_<double>(1, 4) << 0, 0, 0.01, -0.01))->distortionFoldRadius(0), inf);
+    // withParams() recomputes it from the new coefficients.
+    Mat k;
+    stronglyDistortedView()->getParams(k);
+    k.at<double>(5) = -0.125;  // k1: 1 + 3 k1 r^2 = 0 at r* = sqrt(1 / 0.375)
+    EXPECT_NEAR(stronglyDistortedView()->withParams(k).dynamicCast<PinholeRigModel>()->distortionFoldRadius(0),
+                std::sqrt(1 / 0.375), kFoldRadiusRelTol * 2);
+}
+
+// The case: stereo_calib's rig at z = 15 squares. cv::projectPoints (and this model before the fold
+// check) maps x = 27 to u1 = 417 and x = 18 to u1 = -883, both plausible pixels of other directions.
+TEST(StereoUncertainty_PinholeRigModel, projectBeyondTheFoldIsDistortionFold)
+{
+    const Ptr<PinholeRigModel> rig = su_test::stereoCalibRig();
+    Vec2d p;
+    EXPECT_EQ(rig->projectPoint(0, Vec3d(27, 0, 15), p), STATUS_DISTORTION_FOLD);
+    EXPECT_EQ(rig->projectPoint(0, Vec3d(18, 0, 15), p), STATUS_DISTORTION_FOLD);
+    Matx23d dX;
+    std::vector<double> dK(2 * rig->numParams());
+    EXPECT_EQ(rig->projectPoint(0, Vec3d(27, 0, 15), p, &dX, dK.data()), STATUS_DISTORTION_FOLD);
+    // Along x at z = 15, in both views: a point projects if and only if it is inside the view's fold radius,
+    // and every pixel it gets is the image of its own direction (the back-projected ray points at it).
+    for (int view = 0; view < 2; ++view)
+    {
+        Mat Rm, tm;
+        rig->getPose(view, Rm, tm);
+        const Matx33d R(Rm);
+        const Vec3d t(tm);
+        const double rStar = rig->distortionFoldRadius(view);
+        int ok = 0, folded = 0;
+        for (double x = -30; x <= 30; x += 0.01)
+        {
+            const Vec3d X(x, 0.5, 15), xc = R * X + t;
+            const double r = std::hypot(xc[0], xc[1]) / xc[2];
+            if (std::abs(r / rStar - 1) < 1e-9)
+                continue;  // within rounding of the boundary
+            const int st = rig->projectPoint(view, X, p);
+            if (r > rStar)
+            {
+                EXPECT_EQ(st, STATUS_DISTORTION_FOLD) << "view " << view << " x " << x;
+                ++folded;
+                continue;
+            }
+            ASSERT_EQ(st, STATUS_OK) << "view " << view << " x " << x;
+            ++ok;
+            Ray ray;
+            ASSERT_EQ(rig->backprojectPoint(view, p, ray), STATUS_OK) << "view " << view << " x " << x;
+            EXPECT_LE(cv::norm(ray.v - normalize(X - ray.c)), 1e-9) << "view " << view << " x " << x;
+        }
+        EXPECT_GT(ok, 2000);
+        EXPECT_GT(folded, 1000);
+    }
+    // The batch call reports the status and NaN pixels.
+    Mat uv, status;
+    rig->project(0, std::vector<Point3d>{Point3d(27, 0, 15), Point3d(5, 0, 15)}, uv, status);
+    EXPECT_EQ(status.at<int>(0), STATUS_DISTORTION_FOLD);
+    EXPECT_TRUE(std::isnan(uv.at<double>(0, 0)));
+    EXPECT_EQ(status.at<int>(1), STATUS_OK);
+}
+
+// A 14-coefficient distortion whose r_d(r) rises to a maximum, dips and rises again (k1 = -0.5, k2 = 0.1
+// with small rational and tilt terms): a pixel beyond r_d(r*) has a preimage only on the outer rising branch,
+// where Newton's method converges with a positive Jacobian and radial factor. That is a wrong ray, not an
+// undistortion: it must be reported.
+TEST(StereoUncertainty_PinholeRigModel, backprojectBeyondTheFoldOf14CoefficientsReportsFailure)
+{
+    const Mat D = (Mat_<double>(1, 14) << -0.5, 0.1, 0, 0, 0.002, 0.01, -0.005, 0.001, 0, 0, 0, 0, 0, 0);
+    const Ptr<PinholeRigModel> rig = singleView(D, Size(2000, 2000));
+    const double* k = D.ptr<double>();
+    const auto rd = [&](double r) {
+        const double s = r * r;
+        return r * (1 + s * (k[0] + s * (k[1] + s * k[4]))) / (1 + s * (k[5] + s * (k[6] + s * k[7])));
+    };
+    // r* against a dense scan of r_d (step 1e-6).
+    double rMax = 0;
+    for (double r = 1e-6; r < 3; r += 1e-6)
+        if (rd(r) <= rd(r - 1e-6))
+        {
+            rMax = r - 1e-6;
+            break;
+        }
+    EXPECT_NEAR(rig->distortionFoldRadius(0), rMax, 2e-6);
+    const double rdStar = rd(rMax);
+    RNG rng(7);
+    for (int i = 0; i < 300; ++i)
+    {
+        const double phi = rng.uniform(0., 2 * CV_PI);
+        // beyond the fold's image: no ray on the branch of the image centre
+        const double far = rng.uniform(rdStar * 1.0001, 1.5);
+        Ray ray;
+        EXPECT_EQ(rig->backprojectPoint(0, Vec2d(500 + 1000 * far * std::cos(phi), 500 + 1000 * far * std::sin(phi)), ray),
+                  STATUS_DISTORTION_FOLD)
+            << "r_d " << far;
+        // inside: the ray of the branch of the centre, which projects back onto the pixel
+        const double nearR = rng.uniform(0., rdStar * 0.9999);
+        const Vec2d uv(500 + 1000 * nearR * std::cos(phi), 500 + 1000 * nearR * std::sin(phi));
+        ASSERT_EQ(rig->backprojectPoint(0, uv, ray), STATUS_OK) << "r_d " << nearR;
+        EXPECT_LT(std::hypot(ray.v[0], ray.v[1]) / ray.v[2], rMax);
+        Vec2d p;
+        ASSERT_EQ(rig->projectPoint(0, ray.c + 100 * ray.v, p), STATUS_OK);
+        EXPECT_LE(cv::norm(p - uv), kRoundTripTolPx);
+    }
+}
+
+// Tangential terms are not radially symmetric and are checked per point: with p1 = 0.3 (absurdly strong) the
+// Jacobian of the distortion, det = (1 + 2 p1 y)(1 + 6 p1 y) - 4 p1^2 x^2, is negative for x = 0 and
+// -1/(2 p1) < y < -1/(6 p1), although the radial part (none) never folds.
+TEST(StereoUncertainty_PinholeRigModel, tangentialFoldIsDistortionFold)
+{
+    const Ptr<PinholeRigModel> rig = singleView((Mat_<double>(1, 4) << 0, 0, 0.3, 0));
+    Vec2d p;
+    EXPECT_EQ(rig->projectPoint(0, Vec3d(0, -1, 1) * 100, p), STATUS_DISTORTION_FOLD);
+    EXPECT_EQ(rig->projectPoint(0, Vec3d(0, -0.8, 1) * 100, p), STATUS_DISTORTION_FOLD);
+    ASSERT_EQ(rig->projectPoint(0, Vec3d(0, -0.3, 1) * 100, p), STATUS_OK);
+    Ray ray;
+    ASSERT_EQ(rig->backprojectPoint(0, p, ray), STATUS_OK);
+    EXPECT_LE(cv::norm(ray.v - normalize(Vec3d(0, -0.3, 1))), 1e-9);
 }
 
 // ---- construction, accessors, parameters -------------------------------------------------------------

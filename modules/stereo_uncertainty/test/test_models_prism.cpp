@@ -817,20 +817,10 @@ TEST(StereoUncertainty_PrismModel, readRejectsBadFiles)
     expectSameGeometry(perturbedGeometry(), m->getGeometry());
 }
 
-std::string dataPath(const std::string& name)
-{
-    const char* dir = std::getenv("SU_DATA_DIR");
-    if (dir && *dir)
-        return std::string(dir) + "/" + name;
-    // Run outside ctest: the repository's samples/data, from this file's location.
-    std::string here = __FILE__;
-    return here.substr(0, here.rfind("/modules/stereo_uncertainty/test/")) + "/samples/data/" + name;
-}
-
 TEST(StereoUncertainty_PrismModel, sampleFileIsTheCanonicalModel)
 {
-    FileStorage fs(dataPath("paper_endoscope.yml"), FileStorage::READ);
-    ASSERT_TRUE(fs.isOpened()) << dataPath("paper_endoscope.yml");
+    FileStorage fs(su_test::dataPath("paper_endoscope.yml"), FileStorage::READ);
+    ASSERT_TRUE(fs.isOpened()) << su_test::dataPath("paper_endoscope.yml");
     Ptr<PrismModel> m = PrismModel::create(perturbedGeometry());
     m->read(fs.root());
     expectSameGeometry(PrismModel::Geometry(), m->getGeometry());
@@ -846,7 +836,7 @@ TEST(StereoUncertainty_PrismModel, calibrationFiles)
     ASSERT_FALSE(builtin.empty());
     expectSameGeometry(PrismModel::Geometry(), builtin->getGeometry());
 
-    Ptr<PrismModel> sample = readCalibration(dataPath("paper_endoscope.yml")).model.dynamicCast<PrismModel>();
+    Ptr<PrismModel> sample = readCalibration(su_test::dataPath("paper_endoscope.yml")).model.dynamicCast<PrismModel>();
     ASSERT_FALSE(sample.empty());
     expectSameGeometry(PrismModel::Geometry(), sample->getGeometry());
 

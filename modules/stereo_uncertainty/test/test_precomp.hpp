@@ -35,6 +35,7 @@ SU_TEST_GUARD_SYMBOL(threshold)
 #endif
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <string>
@@ -116,6 +117,27 @@ inline cv::Mat rigCalibrationCov(const cv::stereo_uncertainty::ImageFormationMod
         cov.at<double>(i, i) = sd * sd;
     }
     return cov;
+}
+
+/** A file of the repository's samples/data: under $SU_DATA_DIR (set by ctest), else found from this header's
+location (modules/stereo_uncertainty/test/). */
+inline std::string dataPath(const std::string& name)
+{
+    const char* dir = std::getenv("SU_DATA_DIR");
+    if (dir && *dir)
+        return std::string(dir) + "/" + name;
+    const std::string here = __FILE__;
+    return here.substr(0, here.rfind("/modules/stereo_uncertainty/test/")) + "/samples/data/" + name;
+}
+
+/** The rig OpenCV's samples/cpp/stereo_calib.cpp calibrates on its own 13 chessboard pairs (opencv-doc's
+left01..14.jpg, right01..14.jpg; CALIB_RATIONAL_MODEL with k3, k4, k5 fixed at 0), read from the two files it
+wrote (samples/data/stereo_calib_{intrinsics,extrinsics}.yml). Lengths in chessboard squares. */
+inline cv::Ptr<cv::stereo_uncertainty::PinholeRigModel> stereoCalibRig()
+{
+    const cv::stereo_uncertainty::Calibration c = cv::stereo_uncertainty::readCalibration(
+        dataPath("stereo_calib_intrinsics.yml") + "," + dataPath("stereo_calib_extrinsics.yml"));
+    return c.model.dynamicCast<cv::stereo_uncertainty::PinholeRigModel>();
 }
 
 }  // namespace su_test

@@ -405,6 +405,48 @@ TEST(StereoUncertainty_Triangulator, pointBehindView)
     }
 }
 
+// stereo_calib's rig (lengths in squares). X = (-17, 0, 15) is inside view 0's fold radius (r = 1.13 < 1.165)
+// and beyond view 1's (r = 1.36 > 1.313): cv::projectPoints still gives view 1 a pixel, the image of another
+// direction, and with it the reprojection cost has an exact zero at X. No point beyond a fold may come back
+// as a result. Y = (-15.5, 0, 15) is inside both (view 1: r = 1.26, near the pole of its rational factor,
+// where its pixel u2 = -1021 lies 1e3 px left of the image): its pixels must triangulate back to Y (an undistortion
+// started at the distorted point, beyond the pole, used to fail there with no_convergence).
+TEST(StereoUncertainty_Triangulator, pointsNearTheFoldComeBackAndNoneBeyond)
+{
+    const Ptr<PinholeRigModel> rig = su_test::stereoCalibRig();
+    const Vec3d X(-17, 0, 15);
+    Vec2d p0;
+    ASSERT_EQ(STATUS_OK, rig->projectPoint(0, X, p0));
+    Vec2d q;
+    EXPECT_EQ(STATUS_DISTORTION_FOLD, rig->projectPoint(1, X, q));
+    Mat R, t;
+    rig->getPose(1, R, t);
+    Vec3d rvec;
+    Rodrigues(R, rvec);
+    std::vector<Point2d> folded;
+    projectPoints(std::vector<Point3d>{Point3d(X)}, rvec, t, rig->cameraMatrix(1), rig->distCoeffs(1), folded);
+    const double p[4] = {p0[0], p0[1], folded[0].x, folded[0].y};
+    Vec3d x;
+    const int st = Triangulator::create(rig, noArray())->triangulatePoint(p, x);
+    if (st == STATUS_OK)
+    {
+        EXPECT_GT(cv::norm(x - X), 1e-3) << "the folded point came back";
+        for (int view = 0; view < 2; ++view)
+            EXPECT_EQ(STATUS_OK, rig->projectPoint(view, x, q)) << "view " << view;
+    }
+    // Consistent pixels of a point inside both fold radii near the edge come back.
+    const Vec3d Y(-15.5, 0, 15);
+    double py[4];
+    for (int view = 0; view < 2; ++view)
+    {
+        ASSERT_EQ(STATUS_OK, rig->projectPoint(view, Y, q)) << "view " << view;
+        py[2 * view] = q[0];
+        py[2 * view + 1] = q[1];
+    }
+    ASSERT_EQ(STATUS_OK, Triangulator::create(rig, noArray())->triangulatePoint(py, x));
+    EXPECT_LT(cv::norm(x - Y), kNoiseFreeTolMm);
+}
+
 TEST(StereoUncertainty_Triangulator, badArgumentsNameTheArgument)
 {
     const Ptr<ImageFormationModel> rig = paperRig();

@@ -29,11 +29,13 @@ enum Status
     STATUS_MISSED_SURFACE = 5,            //!< the ray misses a refracting surface (parallel to it, or the surface is behind it)
     STATUS_WRONG_CHANNEL = 6,             //!< the pixel does not belong to the requested view (prism: other half of the sensor)
     STATUS_PARALLEL_RAYS = 7,             //!< the views' rays are (nearly) parallel: the point is not determined
-    STATUS_INVALID_INPUT = 8              //!< an input value of this point is not finite
+    STATUS_INVALID_INPUT = 8,             //!< an input value of this point is not finite
+    STATUS_DISTORTION_FOLD = 9            //!< the point lies where the view's lens distortion folds over (is not one-to-one)
 };
 
 /** @brief Short lower-case name of a #Status value ("ok", "behind_view", "outside_image", "no_convergence",
-"total_internal_reflection", "missed_surface", "wrong_channel", "parallel_rays", "invalid_input"), used in the
+"total_internal_reflection", "missed_surface", "wrong_channel", "parallel_rays", "invalid_input",
+"distortion_fold"), used in the
 tool's outputs. Unknown values give "unknown".
  */
 CV_EXPORTS_W String statusName(int status);
@@ -179,13 +181,30 @@ public:
 
 Missing trailing coefficients are zero (a 5-coefficient vector is k1 k2 p1 p2 k3).
 
+**Distortion fold-over.** A strong distortion, or any rational one (a 14-coefficient vector from
+`CALIB_RATIONAL_MODEL`, as OpenCV's stereo_calib.cpp writes), is one-to-one only near the image centre:
+beyond some angle the distorted radius \f$r_d(r) = r\,\frac{1 + k_1 r^2 + k_2 r^4 + k_3 r^6}{1 + k_4 r^2 +
+k_5 r^4 + k_6 r^6}\f$ stops growing (its first maximum) or the denominator vanishes (a pole), and points farther
+out are imaged back onto pixels that belong to other directions: plausible pixels that are wrong. Each view
+computes once, from its coefficients, the fold radius r* (distortionFoldRadius(): the first root of the
+denominator or of \f$dr_d/dr\f$). Every point beyond it gets STATUS_DISTORTION_FOLD in both directions:
+projectPoint() of a world point with \f$x^2 + y^2 \ge r^{*2}\f$, backprojectPoint() of a pixel beyond
+\f$r_d(r^*)\f$ or whose undistortion lands beyond r*. The tangential (p1, p2) and thin-prism (s1..s4) terms are
+not radially symmetric: for them the determinant of the 2x2 Jacobian of the whole distortion is checked at the
+point itself (it must be positive: the map keeps its orientation there), in both directions, and so it is for a
+radial distortion that can fold at all (a guard against a fold narrower than the 0.25 deg grid of incidence
+angles on which r* is bracketed before it is bisected); the tilt is
+checked for a positive homogeneous coordinate (the homography does not map the point through infinity).
+Everything built on the two maps (Jacobians, triangulation, error propagation) inherits the status.
+
 **Inverse map** (backprojectPoint): undo the camera matrix (and skew), undo the tilt (an exact homography),
 then invert the distortion by Newton's method with its analytic 2x2 Jacobian, started at the distorted point.
-The solution is accepted when its residual is below 1e-11 px (or a few ulps of the normalized coordinates, if
-larger), the distortion Jacobian has a positive determinant there and the radial factor is positive (the
-branch of the distortion that contains the image centre). Anything else (an iteration that oscillates,
-diverges, or lands on a fold of a strong distortion; typically pixels far outside the image) gives
-STATUS_NO_CONVERGENCE, never a wrong ray. The ray is \f$c = -R_i^T t_i\f$ (the projection centre, world
+The iteration is kept inside the fold radius r* (a step that leaves the disc is halved). The solution is
+accepted when its residual is below 1e-11 px (or a few ulps of the normalized coordinates, if larger), it lies
+inside r*, the distortion Jacobian has a positive determinant there and the radial factor is positive (the
+branch of the distortion that contains the image centre); a solution that violates one of the three
+conditions, or a pixel beyond \f$r_d(r^*)\f$, gives STATUS_DISTORTION_FOLD; an iteration that oscillates or
+diverges gives STATUS_NO_CONVERGENCE. Never a wrong ray. The ray is \f$c = -R_i^T t_i\f$ (the projection centre, world
 frame, mm), \f$v = \mathrm{normalize}(R_i^T (x_u, y_u, 1)^T)\f$.
 
 **Jacobians.** All analytic. projectPoint: d(u,v)/dX (2x3) and d(u,v)/dk (2 x numParams(), zero outside
@@ -268,6 +287,14 @@ public:
     CV_WRAP virtual void getPose(int view, OutputArray R, OutputArray t) const = 0;
     //! Index in k of the first parameter of a view (its fx); the view's block has 11 + n_i entries.
     CV_WRAP virtual int paramOffset(int view) const = 0;
+
+    /** @brief The fold radius r* of a view's radial distortion: the undistorted radius
+    \f$r = \sqrt{x^2 + y^2}\f$ (normalized coordinates x = x_c/z_c, y = y_c/z_c of the camera frame, i.e.
+    the tangent of the angle from the optical axis) up to which the radial distortion is one-to-one; +inf when
+    it never folds (no distortion, or a monotonic one up to 89.75 deg off axis). See "Distortion fold-over"
+    above. Computed once per view from the coefficients.
+     */
+    CV_WRAP virtual double distortionFoldRadius(int view) const = 0;
 };
 
 /** @brief The single-sensor stereo prism endoscope: a non-central ray-tracing model, eq. (2) of

@@ -137,9 +137,9 @@ int cmdMeasure(int argc, char** argv)
         results.push_back(r);
     }
 
-    AtomicOutput file(out);
+    cv::stereo_uncertainty::AtomicFileWriter file(out);
     {
-        cv::FileStorage fs(file.tempPath(), fileStorageFlags(fmt));
+        cv::FileStorage fs(file.temporaryName(), fileStorageFlags(fmt));
         if (!fs.isOpened())
             throw UsageError(out + ": cannot open the file for writing");
         fs << "kind" << kind << "unit" << measurement->unit();

@@ -74,9 +74,9 @@ int cmdPoint(int argc, char** argv)
         results.emplace_back(m, u);
     }
 
-    AtomicOutput file(out);
+    cv::stereo_uncertainty::AtomicFileWriter file(out);
     {
-        cv::FileStorage fs(file.tempPath(), fileStorageFlags(fmt));
+        cv::FileStorage fs(file.temporaryName(), fileStorageFlags(fmt));
         if (!fs.isOpened())
             throw UsageError(out + ": cannot open the file for writing");
         fs << "point" << vec(X);

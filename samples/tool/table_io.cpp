@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "options.hpp"
 
@@ -98,27 +97,6 @@ int fileStorageFlags(const std::string& format)
     return cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML;
 }
 
-AtomicOutput::AtomicOutput(const std::string& path) : path_(path)
-{
-    const size_t slash = path.find_last_of('/');
-    const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    tmp_ = dir + "." + base + ".tmp" + std::to_string((long long)getpid());
-}
-
-AtomicOutput::~AtomicOutput()
-{
-    if (!committed_)
-        std::remove(tmp_.c_str());
-}
-
-void AtomicOutput::commit()
-{
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-        throw UsageError(path_ + ": cannot write the file");
-    committed_ = true;
-}
-
 static std::string formatNumber(double v)
 {
     if (std::isnan(v))
@@ -130,10 +108,10 @@ void writeTable(const std::string& path, const std::string& rootName, const std:
                 const std::vector<std::vector<double>>& rows, const std::vector<std::string>& status)
 {
     const std::string fmt = outputFormat(path);
-    AtomicOutput out(path);
+    cv::stereo_uncertainty::AtomicFileWriter out(path);
     if (fmt == "csv")
     {
-        std::ofstream f(out.tempPath());
+        std::ofstream f(out.temporaryName());
         if (!f)
             throw UsageError(path + ": cannot open the file for writing");
         for (const std::string& c : columns)
@@ -151,7 +129,7 @@ void writeTable(const std::string& path, const std::string& rootName, const std:
     }
     else
     {
-        cv::FileStorage fs(out.tempPath(), fileStorageFlags(fmt));
+        cv::FileStorage fs(out.temporaryName(), fileStorageFlags(fmt));
         if (!fs.isOpened())
             throw UsageError(path + ": cannot open the file for writing");
         fs << rootName << "[";

@@ -2,7 +2,8 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
 // The tool's files: point tables in (CSV with a header) and out (CSV, or YAML/JSON/XML through
-// cv::FileStorage), every output written to a temporary file and renamed at the end.
+// cv::FileStorage), every output written through cv::stereo_uncertainty::AtomicFileWriter (a temporary file
+// renamed at the end).
 #ifndef STEREO_UNCERTAINTY_TOOL_TABLE_IO_HPP
 #define STEREO_UNCERTAINTY_TOOL_TABLE_IO_HPP
 
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "opencv2/core.hpp"
+#include "opencv2/stereo_uncertainty/utility.hpp"
 
 namespace su_tool {
 
@@ -27,23 +29,6 @@ Table readCsvTable(const std::string& path, const std::vector<std::string>& colu
 
 /** Output format from the file name: "csv", "yml", "json" or "xml"; anything else is a UsageError. */
 std::string outputFormat(const std::string& path);
-
-/** A file that appears under its name only when commit() is called: it is written to a temporary name in the
-same directory and renamed; if the object dies uncommitted the temporary file is removed. */
-class AtomicOutput
-{
-public:
-    explicit AtomicOutput(const std::string& path);
-    ~AtomicOutput();
-    AtomicOutput(const AtomicOutput&) = delete;
-    AtomicOutput& operator=(const AtomicOutput&) = delete;
-    const std::string& tempPath() const { return tmp_; }
-    void commit();
-
-private:
-    std::string path_, tmp_;
-    bool committed_ = false;
-};
 
 /** Writes a table of numeric columns plus a final "status" text column. CSV: a header and one line per row
 (numbers with 17 significant digits, "nan" for missing values). YAML/JSON/XML: a node `rootName` holding a

@@ -9,10 +9,8 @@
 #include "persistence.hpp"
 
 #include <cctype>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 namespace cv {
@@ -525,15 +523,6 @@ void checkModelWritesType(const ImageFormationModel& model, const char* type)
                                          "got ", type, type) + describeNode(m));
 }
 
-String temporaryName(const String& filename)
-{
-    std::random_device rd;
-    const std::filesystem::path p(filename);
-    const String base = p.filename().string();
-    const String tmp = "." + base + format(".tmp%08x%08x", (unsigned)rd(), (unsigned)rd());
-    return (p.parent_path() / tmp).string();
-}
-
 void writeContents(FileStorage& fs, int format, const Calibration& c, const Mat& paramCov,
                    const Mat& imageCov)
 {
@@ -622,13 +611,8 @@ void writeCalibration(const String& filename, const Calibration& calibration)
     const Mat imageCov = calibration.imagePointCovariance.empty() ? Mat() :
         detail::checkCovariance(calibration.imagePointCovariance, n2, "calibration.imagePointCovariance", true);
 
-    std::error_code ec;
-    const std::filesystem::path parent = std::filesystem::path(filename).parent_path();
-    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-        CV_Error(Error::StsError, filename + ": cannot create the file: the directory '" + parent.string() +
-                                  "' does not exist");
-    const String tmp = temporaryName(filename);
-    try
+    AtomicFileWriter out(filename);  // the file appears only when complete (utility.hpp)
+    const String& tmp = out.temporaryName();
     {
         FileStorage fs;
         bool opened = false;
@@ -653,18 +637,7 @@ void writeCalibration(const String& filename, const Calibration& calibration)
         }
         fs.release();
     }
-    catch (...)
-    {
-        std::remove(tmp.c_str());
-        throw;
-    }
-    std::filesystem::rename(std::filesystem::path(tmp), std::filesystem::path(filename), ec);
-    if (ec)
-    {
-        std::remove(tmp.c_str());
-        CV_Error(Error::StsError, filename + ": cannot replace the file with the temporary file written next to it (" +
-                                  ec.message() + ")");
-    }
+    out.commit();
 }
 
 Mat readParamCovariance(const String& filename, const Ptr<ImageFormationModel>& model)

@@ -133,35 +133,41 @@ int linearize(const detail::PointSetProblem& prob, Mat& A, Mat& B)
     return STATUS_OK;
 }
 
-//! g and dg/dy at y (3M values); false where g is undefined there.
-bool evaluateWithJacobian(const detail::VectorFunction& g, const Mat& y, Mat& value, Mat& J)
+//! g and dg/dy at y (3M values); the status of g (STATUS_OK where it is defined).
+int evaluateWithJacobian(const PointFunction& g, const Mat& y, Mat& value, Mat& J)
 {
     value.create(g.dims(), 1, CV_64F);
     J.create(g.dims(), (int)y.total(), CV_64F);
-    return g.value(y.ptr<double>(), value.ptr<double>()) && g.jacobian(y.ptr<double>(), J.ptr<double>());
+    const int st = g.value(y.ptr<double>(), value.ptr<double>());
+    return st != STATUS_OK ? st : g.jacobian(y.ptr<double>(), J.ptr<double>());
 }
 
 // ---- linearization ------------------------------------------------------------------------------------
 
-class LinearizationPropagatorImpl CV_FINAL : public LinearizationPropagator, public detail::PropagatorCore
+class LinearizationPropagatorImpl CV_FINAL : public LinearizationPropagator
 {
 public:
     int method() const CV_OVERRIDE { return METHOD_LINEARIZATION; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.LinearizationPropagator"; }
 
-    PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
-                                        const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    FunctionUncertainty propagateFunction(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                          const InputErrors& errors, const PointFunction& g,
+                                          const PropagationOptions& options) const CV_OVERRIDE
     {
-        return detail::propagatePointsWith(*this, METHOD_LINEARIZATION, triangulator, imagePoints, errors, truePoints);
+        detail::checkPropagationOptions(options);  // no samples: nothing else applies
+        return detail::propagateFunctionWith(METHOD_LINEARIZATION, triangulator, imagePoints, errors,
+                                             [&](const detail::PointSetProblem& prob, FunctionUncertainty& u) {
+                                                 estimate(prob, g, u);
+                                             });
     }
 
-    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+private:
+    static void estimate(const detail::PointSetProblem& prob, const PointFunction& g, FunctionUncertainty& u)
     {
-        detail::FunctionEstimate e;
         Mat A, B;
-        e.status = linearize(prob, A, B);
-        if (e.status != STATUS_OK)
-            return e;
+        u.status = linearize(prob, A, B);
+        if (u.status != STATUS_OK)
+            return;
         // Eq. (8)-(10) for the stacked points, then eq. (11) through g: first order throughout.
         Mat covY = A * prob.covP() * A.t();
         Mat shift = A * prob.biasP();
@@ -172,15 +178,12 @@ public:
         }
         const Mat y0 = prob.nominal().reshape(1, 3 * prob.numPoints());
         Mat g0, J;
-        if (!evaluateWithJacobian(g, y0, g0, J))
-        {
-            e.status = STATUS_INVALID_INPUT;
-            return e;
-        }
-        e.mean = g0 + J * shift;
+        u.status = evaluateWithJacobian(g, y0, g0, J);
+        if (u.status != STATUS_OK)
+            return;
+        u.mean = g0 + J * shift;
         const Mat cov = J * covY * J.t();
-        e.covariance = 0.5 * (cov + cov.t());
-        return e;
+        u.covariance = 0.5 * (cov + cov.t());
     }
 };
 

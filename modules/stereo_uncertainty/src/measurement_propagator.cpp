@@ -3,15 +3,13 @@
 //
 // The error of a measurement r of M points: r's moments through a propagator (eq. (11), eq. (14), Monte Carlo),
 // the paper's interval analysis over the points' confidence region, and the exact range over the ellipsoid.
-// Every method runs on the stacked problem of the M points (detail::PointSetProblem) through the propagators'
-// common engine (detail::PropagatorCore), with r as the function g of the stacked points.
+// Every method runs on the stacked problem of the M points through the propagator's public interface,
+// ErrorPropagator::propagateFunction(), with r as the function g of the stacked points: any propagator works,
+// the module's own and the user's.
 #include "precomp.hpp"
 #include "array_utils.hpp"
 #include "measurement_range.hpp"
 #include "monte_carlo_statistics.hpp"
-#include "point_set_problem.hpp"
-
-#include <atomic>
 
 #include <Eigen/Eigenvalues>
 
@@ -21,47 +19,40 @@ namespace stereo_uncertainty {
 namespace {
 
 /** g(y) = r(y) (q = 1), or g(y) = (y, r(y)) (q = 3M + 1) when the points' own moments are needed too: one
-propagation then gives both. Remembers whether r failed, to tell a degenerate measurement from other failures. */
-class MeasurementFunction CV_FINAL : public detail::VectorFunction
+propagation then gives both. Where r or its gradient is not defined, the status is MEASUREMENT_DEGENERATE. */
+class MeasurementFunction CV_FINAL : public PointFunction
 {
 public:
     MeasurementFunction(const Measurement& m, int M, bool withPoints) : m_(m), M_(M), withPoints_(withPoints) {}
     int dims() const CV_OVERRIDE { return withPoints_ ? 3 * M_ + 1 : 1; }
-    bool value(const double* y, double* out) const CV_OVERRIDE
+    int value(const double* y, double* out) const CV_OVERRIDE
     {
         double r;
         if (m_.value(y, M_, r) != MEASUREMENT_OK || !std::isfinite(r))
-        {
-            failed_ = true;
-            return false;
-        }
+            return MEASUREMENT_DEGENERATE;
         if (withPoints_)
             std::copy(y, y + 3 * M_, out);
         out[dims() - 1] = r;
-        return true;
+        return STATUS_OK;
     }
-    bool jacobian(const double* y, double* J) const CV_OVERRIDE
+    int jacobian(const double* y, double* J) const CV_OVERRIDE
     {
         const int n = 3 * M_, q = dims();
         std::fill(J, J + q * n, 0.0);
         if (withPoints_)
             for (int i = 0; i < n; ++i)
                 J[i * n + i] = 1.0;
-        if (m_.gradient(y, M_, J + (q - 1) * n) != MEASUREMENT_OK)
-        {
-            failed_ = true;
-            return false;
-        }
-        return true;
+        return m_.gradient(y, M_, J + (q - 1) * n) == MEASUREMENT_OK ? (int)STATUS_OK : (int)MEASUREMENT_DEGENERATE;
     }
-    bool failed() const { return failed_; }
 
 private:
     const Measurement& m_;
     int M_;
     bool withPoints_;
-    mutable std::atomic<bool> failed_{false};
 };
+
+//! Whether the estimate comes from samples (Monte Carlo, or any propagator that reports samples).
+bool fromSamples(const FunctionUncertainty& e) { return e.monteCarlo.numSamples > 0; }
 
 void checkParams(const MeasurementPropagator::Params& p)
 {
@@ -85,7 +76,7 @@ void checkParams(const MeasurementPropagator::Params& p)
 /** Whether every number the result reports is finite (the region analyses: also the points' moments). An
 estimate with status OK and a NaN or infinite figure is a numerical failure, MEASUREMENT_NOT_FINITE: no method
 may report a non-finite number as valid (cv::FileStorage, for one, writes NaN as ".Nan", which is not JSON). */
-bool resultIsFinite(const MeasurementUncertainty& u)
+bool resultIsFinite(const MeasurementUncertainty& u, bool sampled)
 {
     const double v[] = {u.mean, u.bias, u.sigma, u.interval.lower, u.interval.upper};
     for (double x : v)
@@ -93,7 +84,7 @@ bool resultIsFinite(const MeasurementUncertainty& u)
             return false;
     if (u.analysis != ANALYSIS_MOMENTS)
         return std::isfinite(u.regionQuantile) && cv::checkRange(u.points.mean) && cv::checkRange(u.points.covariance);
-    if (u.method != METHOD_MONTE_CARLO)
+    if (!sampled)
         return true;
     const double w[] = {u.stderrMean, u.stderrSigma, u.stderrLower, u.stderrUpper, u.shortestInterval.lower,
                         u.shortestInterval.upper, u.stderrShortestLower, u.stderrShortestUpper, u.skewness,
@@ -114,21 +105,7 @@ class MeasurementPropagatorImpl CV_FINAL : public MeasurementPropagator
 public:
     MeasurementPropagatorImpl(const Ptr<ErrorPropagator>& propagator, const Params& params)
         : propagator_(propagator), params_(params)
-    {
-        // Monte Carlo: our probability for the percentile interval, and the samples for the shortest interval
-        // and the histogram; the other parameters (numSamples, seed, adaptive mode) are the caller's.
-        const Ptr<MonteCarloPropagator> mc = propagator.dynamicCast<MonteCarloPropagator>();
-        if (mc)
-        {
-            MonteCarloPropagator::Params mp = mc->getParams();
-            mp.probability = params.probability;
-            mp.keepSamples = params.analysis == ANALYSIS_MOMENTS;
-            work_ = MonteCarloPropagator::create(mp);
-        }
-        else
-            work_ = propagator;
-        core_ = &detail::propagatorCore(*work_);  // throws for a propagator that is not one of the module's
-    }
+    {}
 
     Params getParams() const CV_OVERRIDE { return params_; }
     Ptr<ErrorPropagator> getPropagator() const CV_OVERRIDE { return propagator_; }
@@ -157,14 +134,27 @@ public:
             if (!why.empty())
                 CV_Error(Error::StsBadArg, "truePoints: " + why);
         }
-        const detail::PointSetProblem prob(tri, P, errors, X);
+        // One propagation of g = r (moments) or g = (y, r) (the region analyses), with this object's P for the
+        // intervals of a sampling method and its samples when the analysis needs them (the shortest interval,
+        // the histogram). The propagator's own parameters are used as they are.
+        const bool momentsOnly = params_.analysis == ANALYSIS_MOMENTS;
+        const MeasurementFunction g(*meas, M, !momentsOnly);
+        PropagationOptions options;
+        options.probability = params_.probability;
+        options.keepSamples = momentsOnly;
+        const FunctionUncertainty e = propagator_->propagateFunction(tri, P, errors, g, options);
         MeasurementUncertainty u;
-        u.method = work_->method();
+        u.method = propagator_->method();
         u.analysis = params_.analysis;
-        u.status = prob.emptyResult(u.method).status;
-        if (u.status != STATUS_OK)
-            return u;
-        const Mat& ref = prob.reference();
+        u.status = e.status;
+        if (e.nominalPoints.empty())
+        {
+            if (e.status == STATUS_OK)
+                CV_Error(Error::StsError, "propagator: its propagateFunction() reported STATUS_OK without the "
+                                          "nominalPoints (FunctionUncertainty::nominalPoints)");
+            return u;  // the nominal triangulation failed: only the status is valid
+        }
+        const Mat ref = X.empty() ? e.nominalPoints : X;
         if (X.empty())
         {
             const String why = meas->degeneracy(ref.ptr<double>(), M);
@@ -172,45 +162,33 @@ public:
                 CV_Error(Error::StsBadArg, "truePoints (the triangulated imagePoints): " + why);
         }
         meas->value(ref.ptr<double>(), M, u.trueValue);
-        if (params_.analysis == ANALYSIS_MOMENTS)
-            moments(prob, *meas, u);
-        else
-            region(prob, *meas, u);
-        if (u.status == STATUS_OK && !resultIsFinite(u))
+        u.numSamples = e.monteCarlo.numSamples;
+        u.numFailed = e.monteCarlo.numFailed;
+        if (u.status == STATUS_OK)
+        {
+            if (momentsOnly)
+                moments(e, u);
+            else
+                region(e, ref, *meas, u);
+        }
+        if (u.status == STATUS_OK && !resultIsFinite(u, fromSamples(e)))
             u.status = MEASUREMENT_NOT_FINITE;
         return u;
     }
 
 private:
-    //! The estimate of g, with a failing r reported as MEASUREMENT_DEGENERATE.
-    detail::FunctionEstimate run(const detail::PointSetProblem& prob, const MeasurementFunction& g,
-                                 MeasurementUncertainty& u) const
-    {
-        detail::FunctionEstimate e = core_->estimate(prob, g);
-        u.numSamples = e.monteCarlo.numSamples;
-        u.numFailed = e.monteCarlo.numFailed;
-        u.status = e.status;
-        if (e.status == STATUS_INVALID_INPUT && g.failed() && u.method != METHOD_MONTE_CARLO)
-            u.status = MEASUREMENT_DEGENERATE;
-        return e;
-    }
-
-    void setMoments(const detail::FunctionEstimate& e, int index, MeasurementUncertainty& u) const
+    void setMoments(const FunctionUncertainty& e, int index, MeasurementUncertainty& u) const
     {
         u.mean = e.mean.at<double>(index);
         u.sigma = std::sqrt(std::max(0.0, e.covariance.at<double>(index, index)));
         u.bias = u.mean - u.trueValue;
     }
 
-    void moments(const detail::PointSetProblem& prob, const Measurement& meas, MeasurementUncertainty& u) const
+    void moments(const FunctionUncertainty& e, MeasurementUncertainty& u) const
     {
         const double P = params_.probability;
-        const MeasurementFunction g(meas, prob.numPoints(), false);
-        const detail::FunctionEstimate e = run(prob, g, u);
-        if (u.status != STATUS_OK)
-            return;
         setMoments(e, 0, u);
-        if (u.method != METHOD_MONTE_CARLO)
+        if (!fromSamples(e))
         {
             const double z = normalQuantile(0.5 * (1 + P));
             u.interval = Interval(u.mean - z * u.sigma, u.mean + z * u.sigma, P);
@@ -231,20 +209,17 @@ private:
             u.samples = mc.samples;
     }
 
-    void region(const detail::PointSetProblem& prob, const Measurement& meas, MeasurementUncertainty& u) const
+    void region(const FunctionUncertainty& e, const Mat& reference, const Measurement& meas,
+                MeasurementUncertainty& u) const
     {
         const double P = params_.probability;
-        const int M = prob.numPoints(), n = 3 * M;
-        const MeasurementFunction g(meas, M, true);
-        const detail::FunctionEstimate e = run(prob, g, u);
-        if (u.status != STATUS_OK)
-            return;
+        const int M = reference.rows, n = 3 * M;
         setMoments(e, n, u);
         const Mat mean = e.mean.rowRange(0, n).clone(), cov = e.covariance(Rect(0, 0, n, n)).clone();
         u.points.method = u.method;
         u.points.status = STATUS_OK;
         u.points.mean = mean.reshape(1, M).clone();
-        u.points.bias = u.points.mean - prob.reference();
+        u.points.bias = u.points.mean - reference;
         u.points.covariance = cov;
         if (!cv::checkRange(mean) || !cv::checkRange(cov))
         {
@@ -319,11 +294,10 @@ private:
         const int st = meas.intervalValue(coords.data(), M, r);
         u.status = st;
         if (st == MEASUREMENT_OK || st == MEASUREMENT_UNBOUNDED)
-            u.interval = Interval(r.lo, r.hi, P);
+            u.interval = Interval(r.lower, r.upper, P);
     }
 
-    Ptr<ErrorPropagator> propagator_, work_;
-    const detail::PropagatorCore* core_ = 0;
+    Ptr<ErrorPropagator> propagator_;
     Params params_;
 };
 

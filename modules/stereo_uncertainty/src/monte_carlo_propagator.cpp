@@ -14,7 +14,6 @@ namespace stereo_uncertainty {
 namespace {
 
 using detail::PointSetProblem;
-using detail::VectorFunction;
 
 /** Draws Monte Carlo samples of a PointSetProblem. Sample s uses the random stream of block s / blockSize
 (a cv::RNG seeded from the seed and the block index) at position s % blockSize, so its value depends on
@@ -24,7 +23,7 @@ class MonteCarloSampler
 public:
     MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize);
     //! Samples first .. first+count-1 mapped through g: Y (count x q) and ok (count flags), in parallel.
-    void draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const;
+    void draw(int first, int count, const PointFunction& g, Mat& Y, std::vector<uchar>& ok) const;
 
 private:
     const PointSetProblem& prob_;
@@ -67,7 +66,7 @@ MonteCarloSampler::MonteCarloSampler(const PointSetProblem& problem, uint64 seed
     RNG(1).gaussian(1.0);
 }
 
-void MonteCarloSampler::draw(int first, int count, const VectorFunction& g, Mat& Y, std::vector<uchar>& ok) const
+void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& Y, std::vector<uchar>& ok) const
 {
     const int d = 3 * prob_.numPoints();
     Y.create(count, g.dims(), CV_64F);
@@ -98,7 +97,8 @@ void MonteCarloSampler::draw(int first, int count, const VectorFunction& g, Mat&
                 lowerTriangularAffine(prob_.meanP(), Lp, xp, p);
                 if (xk.rows > 0)
                     lowerTriangularAffine(prob_.meanKActive(), Lk, xk, k);
-                ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK && g.value(y.data(), Y.ptr<double>(s - first));
+                ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK &&
+                                g.value(y.data(), Y.ptr<double>(s - first)) == STATUS_OK;
             }
         }
     });
@@ -121,7 +121,7 @@ void checkMonteCarloParams(const MonteCarloPropagator::Params& p)
                                               p.maxSamples));
 }
 
-class MonteCarloPropagatorImpl CV_FINAL : public MonteCarloPropagator, public detail::PropagatorCore
+class MonteCarloPropagatorImpl CV_FINAL : public MonteCarloPropagator
 {
 public:
     explicit MonteCarloPropagatorImpl(const Params& p) : params_(p) {}
@@ -129,15 +129,24 @@ public:
     Params getParams() const CV_OVERRIDE { return params_; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.MonteCarloPropagator"; }
 
-    PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
-                                        const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    FunctionUncertainty propagateFunction(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                          const InputErrors& errors, const PointFunction& g,
+                                          const PropagationOptions& options) const CV_OVERRIDE
     {
-        return detail::propagatePointsWith(*this, METHOD_MONTE_CARLO, triangulator, imagePoints, errors, truePoints);
+        detail::checkPropagationOptions(options);
+        // The caller's requests for this call; params_ is never changed.
+        const double probability = options.probability > 0 ? options.probability : params_.probability;
+        const bool keepSamples = options.keepSamples || params_.keepSamples;
+        return detail::propagateFunctionWith(METHOD_MONTE_CARLO, triangulator, imagePoints, errors,
+                                             [&](const detail::PointSetProblem& prob, FunctionUncertainty& u) {
+                                                 estimate(prob, g, probability, keepSamples, u);
+                                             });
     }
 
-    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+private:
+    void estimate(const detail::PointSetProblem& prob, const PointFunction& g, double probability, bool keepSamples,
+                  FunctionUncertainty& e) const
     {
-        detail::FunctionEstimate e;
         MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock);
         Mat Y;                  // all drawn samples of g
         std::vector<uchar> ok;  // per sample
@@ -153,19 +162,16 @@ public:
                 drawn += params_.batchSize;
                 Y.push_back(Yb);
                 ok.insert(ok.end(), okb.begin(), okb.end());
-                batchFigures.push_back(detail::monteCarloFigures(Yb, okb, params_.probability));
+                batchFigures.push_back(detail::monteCarloFigures(Yb, okb, probability));
                 if (batchFigures.size() >= 2 && detail::batchesConverged(batchFigures, params_.tolerance))
                     break;
             }
         }
         else
             sampler.draw(0, params_.numSamples, g, Y, ok);
-        e.status = detail::summarizeMonteCarlo(Y, ok, params_.probability, params_.keepSamples, e.mean, e.covariance,
-                                               e.monteCarlo);
-        return e;
+        e.status = detail::summarizeMonteCarlo(Y, ok, probability, keepSamples, e.mean, e.covariance, e.monteCarlo);
     }
 
-private:
     Params params_;
 };
 

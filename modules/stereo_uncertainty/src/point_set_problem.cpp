@@ -37,10 +37,16 @@ static Mat stackedImagePointBias(const Mat& bias, int N, int M)
     return b.rows == n ? b : repeat(b, M, 1);
 }
 
+//! errors.imagePointCov, or the triangulator's when it is empty (InputErrors::imagePointCov).
+static Mat imagePointCovOf(const Triangulator& tri, const InputErrors& errors)
+{
+    return errors.imagePointCov.empty() ? tri.getImagePointCov() : errors.imagePointCov;
+}
+
 void PointSetProblem::validate(const Triangulator& tri, int numPoints, const InputErrors& errors)
 {
     const int N = tri.getModel()->numViews(), np = tri.getModel()->numParams();
-    stackedImagePointCov(errors.imagePointCov, N, numPoints);
+    stackedImagePointCov(imagePointCovOf(tri, errors), N, numPoints);
     stackedImagePointBias(errors.imagePointBias, N, numPoints);
     if (!errors.paramCov.empty())
         checkCovariance(errors.paramCov, np, "errors.paramCov", false);
@@ -56,7 +62,7 @@ void PointSetProblem::validate(const Triangulator& tri, int numPoints, const Inp
 }
 
 PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
-                                 const InputErrors& errors, InputArray truePoints)
+                                 const InputErrors& errors)
     : tri_(triangulator)
 {
     if (!triangulator)
@@ -74,7 +80,7 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
                 CV_Error(Error::StsBadArg, format("imagePoints must be finite, entry (%d,%d) is %g", i, c, P.at<double>(i, c)));
     validate(*triangulator, M_, errors);
     pBar_ = P.reshape(1, 2 * N_ * M_).clone();
-    covP_ = stackedImagePointCov(errors.imagePointCov, N_, M_);
+    covP_ = stackedImagePointCov(imagePointCovOf(*triangulator, errors), N_, M_);
     biasP_ = stackedImagePointBias(errors.imagePointBias, N_, M_);
     meanP_ = pBar_ + biasP_;
     sqrtCovP_ = squareRoot(covP_);
@@ -113,23 +119,6 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
         for (int a = 0; a < 3; ++a)
             nominal_.at<double>(j, a) = x[a];
     }
-    if (!truePoints.empty())
-    {
-        reference_ = toPointMatrix(truePoints, 3, "truePoints");
-        if (reference_.rows != M_)
-            CV_Error(Error::StsBadSize, format("truePoints must have one row per image point row (%d), got %d", M_,
-                                               reference_.rows));
-    }
-    else
-        reference_ = nominal_;
-}
-
-PointSetUncertainty PointSetProblem::emptyResult(int method) const
-{
-    PointSetUncertainty u;
-    u.method = method;
-    u.status = status_;
-    return u;
 }
 
 // ---- the algorithm T as a black box -------------------------------------------------------------------
@@ -165,34 +154,11 @@ int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y) const
     return STATUS_OK;
 }
 
-// ---- the propagators' common path -------------------------------------------------------------------
-
-//! propagatePoints() of every propagator of the module: the estimate of the identity, reshaped to points.
-PointSetUncertainty propagatePointsWith(const PropagatorCore& core, int method, const Ptr<Triangulator>& tri,
-                                        InputArray imagePoints, const InputErrors& errors, InputArray truePoints)
+void checkPropagationOptions(const PropagationOptions& options)
 {
-    const PointSetProblem prob(tri, imagePoints, errors, truePoints);
-    PointSetUncertainty u = prob.emptyResult(method);
-    if (u.status != STATUS_OK)
-        return u;
-    const FunctionEstimate e = core.estimate(prob, IdentityFunction(3 * prob.numPoints()));
-    u.status = e.status;
-    u.monteCarlo = e.monteCarlo;
-    if (e.status != STATUS_OK)
-        return u;
-    u.mean = e.mean.reshape(1, prob.numPoints()).clone();
-    u.bias = u.mean - prob.reference();
-    u.covariance = e.covariance;
-    return u;
-}
-
-const PropagatorCore& propagatorCore(const ErrorPropagator& propagator)
-{
-    const PropagatorCore* core = dynamic_cast<const PropagatorCore*>(&propagator);
-    if (!core)
-        CV_Error(Error::StsNotImplemented, "propagator must be one of the module's (LinearizationPropagator, "
-                                           "UnscentedPropagator, MonteCarloPropagator)");
-    return *core;
+    const double P = options.probability;
+    if (!(P == 0 || (P > 0 && P < 1)))
+        CV_Error(Error::StsOutOfRange, format("options.probability must be 0 (the propagator's own) or in (0, 1), got %g", P));
 }
 
 }  // namespace detail

@@ -2,8 +2,8 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
 // What the propagators share: the validated stacked problem of M points measured together (inputs, their
-// square-root covariances, the nominal estimate, the algorithm T as a black box) and the function g of the
-// points whose error they estimate. Each propagator is in its own file: linearization_propagator.cpp,
+// square-root covariances, the nominal estimate, the algorithm T as a black box) and the frame of their
+// propagateFunction() (the function g of the points is a public PointFunction). Each propagator is in its own file: linearization_propagator.cpp,
 // unscented_propagator.cpp, monte_carlo_propagator.cpp (with monte_carlo_statistics.hpp).
 #ifndef OPENCV_STEREO_UNCERTAINTY_POINT_SET_PROBLEM_HPP
 #define OPENCV_STEREO_UNCERTAINTY_POINT_SET_PROBLEM_HPP
@@ -16,49 +16,27 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-/** A function g of the stacked estimated points y = (x^1, ..., x^M) (3M values, mm), whose error the
-propagators estimate: the identity for the points themselves, a geometric measurement r for measurements. */
-class VectorFunction
-{
-public:
-    virtual ~VectorFunction() {}
-    //! Number of outputs q.
-    virtual int dims() const = 0;
-    //! g(y) into out (q values); false where g is undefined (the sample or sigma point then fails).
-    virtual bool value(const double* y, double* out) const = 0;
-    //! dg/dy into J (q x 3M row-major); false where undefined.
-    virtual bool jacobian(const double* y, double* J) const = 0;
-};
-
-//! g(y) = y.
-class IdentityFunction CV_FINAL : public VectorFunction
+//! g(y) = y: the points themselves (ErrorPropagator::propagatePoints()).
+class IdentityFunction CV_FINAL : public PointFunction
 {
 public:
     explicit IdentityFunction(int n) : n_(n) {}
     int dims() const CV_OVERRIDE { return n_; }
-    bool value(const double* y, double* out) const CV_OVERRIDE
+    int value(const double* y, double* out) const CV_OVERRIDE
     {
         std::copy(y, y + n_, out);
-        return true;
+        return STATUS_OK;
     }
-    bool jacobian(const double*, double* J) const CV_OVERRIDE
+    int jacobian(const double*, double* J) const CV_OVERRIDE
     {
         std::fill(J, J + n_ * n_, 0.0);
         for (int i = 0; i < n_; ++i)
             J[i * n_ + i] = 1.0;
-        return true;
+        return STATUS_OK;
     }
 
 private:
     int n_;
-};
-
-//! What a propagator estimates of g(y): the mean (q x 1), covariance (q x q) and Monte Carlo extras.
-struct FunctionEstimate
-{
-    int status = STATUS_OK;
-    Mat mean, covariance;
-    MonteCarloStatistics monteCarlo;
 };
 
 /** M world points seen in N views, with the errors of their stacked image points (2NM) and of the calibration
@@ -67,14 +45,15 @@ not zero ("active"). */
 class PointSetProblem
 {
 public:
-    PointSetProblem(const Ptr<Triangulator>& triangulator, InputArray imagePoints, const InputErrors& errors,
-                    InputArray truePoints);
+    /** Validates the inputs (throws naming the argument or field) and triangulates the nominal points; an
+    empty errors.imagePointCov is the triangulator's. */
+    PointSetProblem(const Ptr<Triangulator>& triangulator, InputArray imagePoints, const InputErrors& errors);
 
     //! Checks `errors` for M points of the triangulator's model; throws naming the field.
     static void validate(const Triangulator& triangulator, int numPoints, const InputErrors& errors);
 
-    //! A result with the status of the nominal triangulation and the method set; mean/bias/cov empty.
-    PointSetUncertainty emptyResult(int method) const;
+    //! The #Status of the nominal triangulation T(p-bar, k-bar).
+    int status() const { return status_; }
 
     int numPoints() const { return M_; }
     bool hasCalibrationError() const { return hasK_; }
@@ -90,14 +69,12 @@ public:
     const Mat& meanKActive() const { return meanKActive_; }  //!< active entries of k-bar + E[k - k-bar]
     const Mat& sqrtCovP() const { return sqrtCovP_; }    //!< lower Cholesky factor of Sigma_p
     const Mat& sqrtCovKActive() const { return sqrtCovK_; }  //!< square root of the active block of Sigma_k
-    const Mat& nominal() const { return nominal_; }      //!< M x 3, T(p-bar, k-bar)
-    const Mat& reference() const { return reference_; }  //!< M x 3, x-bar for the bias
+    const Mat& nominal() const { return nominal_; }      //!< M x 3, T(p-bar, k-bar) (when status() is STATUS_OK)
 
     /** The algorithm T on stacked image points p (2NM x 1) with the active calibration entries kActive
     (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. Returns a #Status
     (an invalid drawn calibration gives STATUS_INVALID_INPUT). */
     int evaluate(const Mat& p, const Mat& kActive, double* y) const;
-
 
 private:
     Ptr<Triangulator> tri_;
@@ -107,25 +84,30 @@ private:
     Mat pBar_, covP_, biasP_, covK_, biasK_, meanP_, kMean_, meanKActive_, sqrtCovP_, sqrtCovK_;
     std::vector<int> active_;
     Ptr<Triangulator> triMean_;  // T with the model at k-bar + E[k - k-bar]
-    Mat nominal_, reference_;
+    Mat nominal_;
     int status_ = STATUS_OK;
 };
 
-/** The engine behind every propagator of this module: the estimate of g(y) for a stacked point problem.
-Measurements use it through dynamic_cast on the propagator. */
-class PropagatorCore
+//! Throws StsOutOfRange naming options.probability unless it is 0 (the propagator's own) or in (0, 1).
+void checkPropagationOptions(const PropagationOptions& options);
+
+/** ErrorPropagator::propagateFunction() of every propagator of the module: the problem, the result's method,
+status and nominal points, then estimate(problem, result) fills the rest when the nominal triangulation
+succeeded. */
+template <class Estimate>
+FunctionUncertainty propagateFunctionWith(int method, const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                          const InputErrors& errors, Estimate estimate)
 {
-public:
-    virtual ~PropagatorCore() {}
-    virtual FunctionEstimate estimate(const PointSetProblem& problem, const VectorFunction& g) const = 0;
-};
-
-//! propagatePoints() of every propagator of the module: the estimate of the identity, reshaped to points.
-PointSetUncertainty propagatePointsWith(const PropagatorCore& core, int method, const Ptr<Triangulator>& triangulator,
-                                        InputArray imagePoints, const InputErrors& errors, InputArray truePoints);
-
-//! The PropagatorCore of a propagator of this module; throws StsNotImplemented for a user's own propagator.
-const PropagatorCore& propagatorCore(const ErrorPropagator& propagator);
+    const PointSetProblem problem(triangulator, imagePoints, errors);
+    FunctionUncertainty u;
+    u.method = method;
+    u.status = problem.status();
+    if (u.status != STATUS_OK)
+        return u;
+    u.nominalPoints = problem.nominal().clone();
+    estimate(problem, u);
+    return u;
+}
 
 }  // namespace detail
 }  // namespace stereo_uncertainty

@@ -9,29 +9,9 @@
 #include "array_utils.hpp"
 #include "point_set_problem.hpp"
 
-#include <boost/math/distributions/chi_squared.hpp>
-#include <boost/math/distributions/normal.hpp>
 
 namespace cv {
 namespace stereo_uncertainty {
-
-// ---- distribution helpers -----------------------------------------------------------------------------
-
-double chiSquaredQuantile(double probability, int dof)
-{
-    if (!(probability > 0 && probability < 1))
-        CV_Error(Error::StsOutOfRange, format("probability must be in (0, 1), got %g", probability));
-    if (dof < 1)
-        CV_Error(Error::StsOutOfRange, format("dof must be >= 1, got %d", dof));
-    return boost::math::quantile(boost::math::chi_squared_distribution<double>((double)dof), probability);
-}
-
-double normalQuantile(double probability)
-{
-    if (!(probability > 0 && probability < 1))
-        CV_Error(Error::StsOutOfRange, format("probability must be in (0, 1), got %g", probability));
-    return boost::math::quantile(boost::math::normal_distribution<double>(), probability);
-}
 
 // ---- result types -------------------------------------------------------------------------------------
 
@@ -78,6 +58,36 @@ PointUncertainty PointSetUncertainty::point(int j) const
 }
 
 // ---- shared entry points ------------------------------------------------------------------------------
+
+PointFunction::~PointFunction() {}
+
+PointSetUncertainty ErrorPropagator::propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                                     const InputErrors& errors, InputArray truePoints) const
+{
+    if (!triangulator)
+        CV_Error(Error::StsNullPtr, "triangulator must not be null");
+    const Mat P = detail::toPointMatrix(imagePoints, 2 * triangulator->getModel()->numViews(), "imagePoints");
+    const int M = P.rows;
+    Mat reference;
+    if (!truePoints.empty() && M > 0)
+    {
+        reference = detail::toPointMatrix(truePoints, 3, "truePoints");
+        if (reference.rows != M)
+            CV_Error(Error::StsBadSize, format("truePoints must have one row per image point row (%d), got %d", M,
+                                               reference.rows));
+    }
+    const FunctionUncertainty e = propagateFunction(triangulator, P, errors, detail::IdentityFunction(3 * M));
+    PointSetUncertainty u;
+    u.method = method();
+    u.status = e.status;
+    u.monteCarlo = e.monteCarlo;
+    if (e.status != STATUS_OK)
+        return u;
+    u.mean = e.mean.reshape(1, M).clone();
+    u.bias = u.mean - (reference.empty() ? e.nominalPoints : reference);
+    u.covariance = e.covariance;
+    return u;
+}
 
 PointUncertainty ErrorPropagator::propagatePoint(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
                                                  const InputErrors& errors, InputArray truePoint) const

@@ -13,7 +13,15 @@
 namespace cv {
 namespace stereo_uncertainty {
 
-Triangulator::Params::Params() : cost(COST_DEFAULT), maxIterations(100), tolerance(1e-12) {}
+namespace {
+const int kDefaultMaxIterations = 100;        // Levenberg-Marquardt iterations (TermCriteria::COUNT)
+const double kDefaultStepTolerance = 1e-12;  // relative step (TermCriteria::EPS)
+}  // namespace
+
+Triangulator::Params::Params()
+    : cost(COST_DEFAULT), criteria(TermCriteria::COUNT + TermCriteria::EPS, kDefaultMaxIterations, kDefaultStepTolerance)
+{
+}
 
 namespace {
 
@@ -26,6 +34,8 @@ public:
         cost_ = params.cost == COST_DEFAULT ? (model->hasExplicitForward() ? COST_REPROJECTION : COST_RAY_DISTANCE)
                                             : params.cost;
         whiten_ = detail::whitener(cov);
+        maxIterations_ = (params.criteria.type & TermCriteria::COUNT) ? params.criteria.maxCount : kDefaultMaxIterations;
+        stepTolerance_ = (params.criteria.type & TermCriteria::EPS) ? params.criteria.epsilon : kDefaultStepTolerance;
     }
 
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
@@ -45,6 +55,8 @@ private:
     Params params_;
     Mat cov_;     // Sigma_p, 2N x 2N
     Mat whiten_;  // Lp^-1, 2N x 2N lower triangular
+    int maxIterations_;     // params_.criteria with the defaults filled in
+    double stepTolerance_;
 };
 
 //! The problem's residual as cv::LMSolver wants it, in scaled coordinates x = x0 + scale * param.
@@ -106,13 +118,13 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
 
     Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
     Mat param = Mat::zeros(3, 1, CV_64F);
-    const int iters = LMSolver::create(cb, params_.maxIterations, params_.tolerance)->run(param);
-    if (iters < 0 && iters != -params_.maxIterations)
+    const int iters = LMSolver::create(cb, maxIterations_, stepTolerance_)->run(param);
+    if (iters < 0 && iters != -maxIterations_)
         return cost_ == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
     const Vec3d x = cb->point(param);
 
     // Converged means the Gauss-Newton step at the result is negligible (LMSolver also stops on a tiny
-    // damped step far from the optimum, or after maxIterations).
+    // damped step far from the optimum, or after the maximum number of iterations).
     const int n2 = 2 * numViews_;
     AutoBuffer<double, 64> buf(4 * n2);
     double *r = buf.data(), *J = r + n2;
@@ -176,10 +188,14 @@ Ptr<Triangulator> Triangulator::create(const Ptr<ImageFormationModel>& model, In
     if (params.cost != COST_DEFAULT && params.cost != COST_REPROJECTION && params.cost != COST_RAY_DISTANCE)
         CV_Error(Error::StsOutOfRange, format("params.cost must be COST_DEFAULT, COST_REPROJECTION or COST_RAY_DISTANCE, got %d",
                                               params.cost));
-    if (params.maxIterations < 1)
-        CV_Error(Error::StsOutOfRange, format("params.maxIterations must be >= 1, got %d", params.maxIterations));
-    if (!(params.tolerance > 0 && std::isfinite(params.tolerance)))
-        CV_Error(Error::StsOutOfRange, format("params.tolerance must be positive and finite, got %g", params.tolerance));
+    const TermCriteria& tc = params.criteria;
+    if (!(tc.type & (TermCriteria::COUNT | TermCriteria::EPS)))
+        CV_Error(Error::StsOutOfRange, format("params.criteria.type must set TermCriteria::COUNT and/or TermCriteria::EPS, "
+                                              "got %d", tc.type));
+    if ((tc.type & TermCriteria::COUNT) && tc.maxCount < 1)
+        CV_Error(Error::StsOutOfRange, format("params.criteria.maxCount must be >= 1, got %d", tc.maxCount));
+    if ((tc.type & TermCriteria::EPS) && !(tc.epsilon > 0 && std::isfinite(tc.epsilon)))
+        CV_Error(Error::StsOutOfRange, format("params.criteria.epsilon must be positive and finite, got %g", tc.epsilon));
     const Mat cov = detail::expandImagePointCov(imagePointCov, model->numViews(), "imagePointCov");
     return makePtr<TriangulatorImpl>(model, cov, params);
 }

@@ -38,7 +38,7 @@ void unscentedWeights(const UnscentedPropagator::Params& p, int m, double& lambd
     wc[0] = wm[0] + (1 - p.alpha * p.alpha + p.beta);
 }
 
-class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator, public detail::PropagatorCore
+class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator
 {
 public:
     explicit UnscentedPropagatorImpl(const Params& p) : params_(p) {}
@@ -71,15 +71,20 @@ public:
         Mat(wc).copyTo(weightsCov);
     }
 
-    PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
-                                        const InputErrors& errors, InputArray truePoints) const CV_OVERRIDE
+    FunctionUncertainty propagateFunction(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                          const InputErrors& errors, const PointFunction& g,
+                                          const PropagationOptions& options) const CV_OVERRIDE
     {
-        return detail::propagatePointsWith(*this, METHOD_UNSCENTED, triangulator, imagePoints, errors, truePoints);
+        detail::checkPropagationOptions(options);  // no samples: nothing else applies
+        return detail::propagateFunctionWith(METHOD_UNSCENTED, triangulator, imagePoints, errors,
+                                             [&](const detail::PointSetProblem& prob, FunctionUncertainty& u) {
+                                                 estimate(prob, g, u);
+                                             });
     }
 
-    detail::FunctionEstimate estimate(const detail::PointSetProblem& prob, const detail::VectorFunction& g) const CV_OVERRIDE
+private:
+    void estimate(const detail::PointSetProblem& prob, const PointFunction& g, FunctionUncertainty& e) const
     {
-        detail::FunctionEstimate e;
         // The random vector: all image coordinates, and the calibration parameters of non-zero variance.
         const Mat& Lp = prob.sqrtCovP();
         const Mat& Lk = prob.sqrtCovKActive();
@@ -108,15 +113,15 @@ public:
                         kActive += sign * scale * Lk.col(j - mp);
                 }
                 st[l] = prob.evaluate(p, kActive, y.data());
-                if (st[l] == STATUS_OK && !g.value(y.data(), G.ptr<double>(l)))
-                    st[l] = STATUS_INVALID_INPUT;
+                if (st[l] == STATUS_OK)
+                    st[l] = g.value(y.data(), G.ptr<double>(l));
             }
         });
         for (int l = 0; l < L; ++l)
             if (st[l] != STATUS_OK)
             {
                 e.status = st[l];
-                return e;
+                return;
             }
         Mat mean = Mat::zeros(1, q, CV_64F), cov = Mat::zeros(q, q, CV_64F);
         for (int l = 0; l < L; ++l)
@@ -128,10 +133,8 @@ public:
         }
         e.mean = mean.t();
         e.covariance = 0.5 * (cov + cov.t());
-        return e;
     }
 
-private:
     Params params_;
 };
 

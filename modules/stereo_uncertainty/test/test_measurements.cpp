@@ -293,12 +293,12 @@ TEST(StereoUncertainty_IntervalArithmetic, operationsEncloseEverySampledValue)
         const double a = rng.uniform(lo, hi), b = rng.uniform(lo, hi);
         return ia::Interval(std::min(a, b), std::max(a, b));
     };
-    auto sample = [&](const ia::Interval& I, int i) { return i == 0 ? I.lo : i == 1 ? I.hi : rng.uniform(I.lo, I.hi); };
+    auto sample = [&](const ia::Interval& I, int i) { return i == 0 ? I.lower : i == 1 ? I.upper : rng.uniform(I.lower, I.upper); };
     for (int t = 0; t < 200; ++t)
     {
         const ia::Interval X = randomInterval(-3, 3), Y = randomInterval(-3, 3), Yp = randomInterval(0, 3);
         const ia::Interval S = X + Y, D = X - Y, Pm = X * Y, Q = X / Y, X2 = ia::sqr(X), R = ia::sqrt(X), A = ia::abs(X);
-        const ia::Interval C = ia::acos(ia::Interval(std::max(-1.0, X.lo / 3), std::min(1.0, X.hi / 3)));
+        const ia::Interval C = ia::acos(ia::Interval(std::max(-1.0, X.lower / 3), std::min(1.0, X.upper / 3)));
         const ia::Interval T = ia::atan2(Yp, X);
         for (int i = 0; i < 50; ++i)
         {
@@ -306,7 +306,7 @@ TEST(StereoUncertainty_IntervalArithmetic, operationsEncloseEverySampledValue)
             EXPECT_TRUE(S.contains(x + y));
             EXPECT_TRUE(D.contains(x - y));
             EXPECT_TRUE(Pm.contains(x * y));
-            if (!(Y.lo <= 0 && Y.hi >= 0))
+            if (!(Y.lower <= 0 && Y.upper >= 0))
             {
                 EXPECT_TRUE(Q.contains(x / y));
             }
@@ -330,17 +330,17 @@ TEST(StereoUncertainty_IntervalArithmetic, specialCases)
     // Division by an interval containing 0 has no finite enclosure.
     EXPECT_FALSE((ia::Interval(1, 2) / ia::Interval(-1, 1)).isBounded());
     // sqr is exact (no dependency problem) where x * x is not: [-1, 2]^2 = [0, 4], [-1, 2] * [-1, 2] = [-2, 4].
-    EXPECT_EQ(0.0, ia::sqr(ia::Interval(-1, 2)).lo);
-    EXPECT_GT(-1.9, (ia::Interval(-1, 2) * ia::Interval(-1, 2)).lo);
+    EXPECT_EQ(0.0, ia::sqr(ia::Interval(-1, 2)).lower);
+    EXPECT_GT(-1.9, (ia::Interval(-1, 2) * ia::Interval(-1, 2)).lower);
     // The dependency problem, and what affine forms do about it: x - x over x in [0, 1].
     ia::AffineForm x(0.5);
     x.coeffs = {0.5};
-    EXPECT_NEAR(1.0, (x.range() - x.range()).hi, 4e-15);  // interval arithmetic: [-1, 1] (plus the outward ulps)
+    EXPECT_NEAR(1.0, (x.range() - x.range()).upper, 4e-15);  // interval arithmetic: [-1, 1] (plus the outward ulps)
     EXPECT_GE(1e-15, (x - x).range().width());              // affine forms: exactly 0 (up to rounding)
     // The box containing the origin gives every angle; one on the negative x axis gives pi.
-    EXPECT_NEAR(CV_PI, ia::atan2(ia::Interval(0, 1), ia::Interval(-1, 1)).hi, 1e-15);
-    EXPECT_NEAR(CV_PI, ia::atan2(ia::Interval(-0.0, 0.0), ia::Interval(-2, -1)).lo, 1e-15);
-    expectThrowMentioning([] { ia::Interval(2, 1); }, "lo must be <= hi");
+    EXPECT_NEAR(CV_PI, ia::atan2(ia::Interval(0, 1), ia::Interval(-1, 1)).upper, 1e-15);
+    EXPECT_NEAR(CV_PI, ia::atan2(ia::Interval(-0.0, 0.0), ia::Interval(-2, -1)).lower, 1e-15);
+    expectThrowMentioning([] { ia::Interval(2, 1); }, "lower must be <= upper");
     expectThrowMentioning([] { ia::atan2(ia::Interval(-1, 1), ia::Interval(1, 2)); }, "y must be >= 0");
 }
 
@@ -384,7 +384,7 @@ TEST(StereoUncertainty_IntervalArithmetic, everyMeasurementEnclosesItsValuesOver
                 if (c.first->value(y.data(), M, r) == MEASUREMENT_OK)
                 {
                     EXPECT_TRUE(I.contains(r)) << c.first->kind() << " trial " << trial << ": " << r << " not in ["
-                                               << I.lo << ", " << I.hi << "]";
+                                               << I.lower << ", " << I.upper << "]";
                 }
             }
         }
@@ -907,6 +907,112 @@ TEST(StereoUncertainty_MeasurementPropagator, monteCarloExtrasAreConsistent)
     // The bias is relative to the true value (T of the true image points without truePoints).
     EXPECT_NEAR(1.0, u.trueValue, 1e-8);
     EXPECT_NEAR(u.mean - u.trueValue, u.bias, 1e-15);
+}
+
+/** A user's own method, unknown to the module: linearization's estimate of g with the covariance scaled by 4
+(as for an image noise twice as large). MeasurementPropagator must use it through propagateFunction(). */
+class DoubledSigmaPropagator CV_FINAL : public ErrorPropagator
+{
+public:
+    static constexpr int kMethod = 100;
+    int method() const CV_OVERRIDE { return kMethod; }
+    FunctionUncertainty propagateFunction(const Ptr<Triangulator>& tri, InputArray imagePoints, const InputErrors& e,
+                                          const PointFunction& g, const PropagationOptions& options) const CV_OVERRIDE
+    {
+        FunctionUncertainty u = lin_->propagateFunction(tri, imagePoints, e, g, options);
+        u.method = kMethod;
+        if (u.status == STATUS_OK)
+            u.covariance *= 4;
+        return u;
+    }
+
+private:
+    Ptr<ErrorPropagator> lin_ = LinearizationPropagator::create();
+};
+
+//! g(y) = y_0, the first coordinate of n = 3M.
+class FirstCoordinate CV_FINAL : public PointFunction
+{
+public:
+    explicit FirstCoordinate(int n) : n_(n) {}
+    int dims() const CV_OVERRIDE { return 1; }
+    int value(const double* y, double* g) const CV_OVERRIDE
+    {
+        g[0] = y[0];
+        return STATUS_OK;
+    }
+    int jacobian(const double*, double* J) const CV_OVERRIDE
+    {
+        std::fill(J, J + n_, 0.0);
+        J[0] = 1;
+        return STATUS_OK;
+    }
+
+private:
+    int n_;
+};
+
+TEST(StereoUncertainty_MeasurementPropagator, usesAnyPropagatorAndNeverChangesItsParameters)
+{
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const InputErrors e = isotropic(0.3);
+    const Ptr<Triangulator> tri = Triangulator::create(endo, e.imagePointCov);
+    const std::vector<Vec3d> X = xSegment(20, 1);
+    const Mat P = imagePointsOf(*endo, X);
+    // A user's propagator: its moments, the normal interval of this object's P, and the region analyses.
+    const Ptr<ErrorPropagator> mine = makePtr<DoubledSigmaPropagator>();
+    const MeasurementUncertainty lin = estimateWith(LinearizationPropagator::create(), ANALYSIS_MOMENTS, tri,
+                                                    SegmentLength::create(), X, e, 0.9);
+    const MeasurementUncertainty u = estimateWith(mine, ANALYSIS_MOMENTS, tri, SegmentLength::create(), X, e, 0.9);
+    ASSERT_EQ(MEASUREMENT_OK, u.status);
+    EXPECT_EQ(DoubledSigmaPropagator::kMethod, u.method);
+    EXPECT_EQ(lin.mean, u.mean);
+    EXPECT_NEAR(2 * lin.sigma, u.sigma, 1e-15 * lin.sigma);
+    EXPECT_NEAR(u.mean + normalQuantile(0.95) * u.sigma, u.interval.upper, 1e-12);
+    for (int analysis : {ANALYSIS_INTERVAL, ANALYSIS_ELLIPSOID})
+    {
+        const MeasurementUncertainty r = estimateWith(mine, analysis, tri, SegmentLength::create(), X, e, 0.9);
+        const MeasurementUncertainty rl = estimateWith(LinearizationPropagator::create(), analysis, tri,
+                                                       SegmentLength::create(), X, e, 0.9);
+        ASSERT_EQ(MEASUREMENT_OK, r.status) << analysis;
+        EXPECT_EQ(DoubledSigmaPropagator::kMethod, r.points.method) << analysis;
+        EXPECT_GT(r.interval.width(), 1.5 * rl.interval.width()) << analysis;  // twice the points' sigma
+    }
+
+    // Monte Carlo: the intervals have this object's P and the samples it needs, while the propagator the user
+    // gave keeps its own parameters (P = 0.5, no samples) and is the one getPropagator() returns.
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 4000;
+    mp.probability = 0.5;
+    mp.keepSamples = false;
+    const Ptr<MonteCarloPropagator> mc = MonteCarloPropagator::create(mp);
+    MeasurementPropagator::Params params;
+    params.probability = 0.9;
+    params.keepSamples = true;  // the samples of r (this object's parameter), to count the coverage
+    const Ptr<MeasurementPropagator> mp9 = MeasurementPropagator::create(mc, params);
+    EXPECT_EQ(mc.get(), mp9->getPropagator().get());
+    const PointSetUncertainty before = mc->propagatePoints(tri, P, e);
+    const MeasurementUncertainty m = mp9->estimate(tri, SegmentLength::create(), P, e);
+    ASSERT_EQ(MEASUREMENT_OK, m.status);
+    EXPECT_EQ(0.9, m.interval.probability);
+    ASSERT_EQ(4000 - m.numFailed, m.samples.rows);
+    int inside = 0;
+    for (int i = 0; i < m.samples.rows; ++i)
+        inside += m.interval.contains(m.samples.at<double>(i));
+    EXPECT_NEAR(0.9 * m.samples.rows, inside, 2.0);
+    EXPECT_EQ(0.5, mc->getParams().probability);
+    EXPECT_FALSE(mc->getParams().keepSamples);
+    const PointSetUncertainty after = mc->propagatePoints(tri, P, e);
+    EXPECT_EQ(0.5, after.monteCarlo.probability);
+    EXPECT_TRUE(after.monteCarlo.samples.empty());
+    EXPECT_EQ(0.0, cv::norm(before.monteCarlo.lower, after.monteCarlo.lower, NORM_INF));
+
+    // propagateFunction() checks what it is asked for.
+    PropagationOptions bad;
+    bad.probability = 1.5;
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(mc), Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                            Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+        expectThrowMentioning([&] { prop->propagateFunction(tri, P, e, FirstCoordinate(6), bad); }, "options.probability");
 }
 
 //! r = 1e300 (x2 - x1): finite everywhere, but its variance (~1e600 sigma_x^2) overflows to infinity.

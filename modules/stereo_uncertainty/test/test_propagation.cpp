@@ -617,6 +617,40 @@ TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
     EXPECT_LE(cv::norm(Vec3d(X.at<double>(0), X.at<double>(1), X.at<double>(2)) - Vec3d(20, 30, 1500)), 1e-6);
 }
 
+TEST(StereoUncertainty_Propagation, emptyImagePointCovIsTheTriangulators)
+{
+    // InputErrors::imagePointCov empty: the triangulator's Sigma_p (the identity for a triangulator created
+    // without one). The same numbers, bit for bit, as passing that matrix again, for every method.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Mat p = imagePointsOf(*rig, Vec3d(40, -30, 1800));
+    const Mat covP = (Mat_<double>(4, 4) << 0.09, 0.02, 0, 0, 0.02, 0.04, 0, 0, 0, 0, 0.16, -0.03, 0, 0, -0.03, 0.25);
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 2000;
+    const std::vector<Ptr<ErrorPropagator>> props = {LinearizationPropagator::create(), UnscentedPropagator::create(),
+                                                     MonteCarloPropagator::create(mp)};
+    for (const Mat& cov : {covP, Mat()})
+    {
+        const Ptr<Triangulator> tri = Triangulator::create(rig, cov);
+        InputErrors implicitCov, explicitCov;
+        explicitCov.imagePointCov = cov.empty() ? Mat::eye(4, 4, CV_64F) : cov;
+        for (const Ptr<ErrorPropagator>& prop : props)
+        {
+            const PointUncertainty a = prop->propagatePoint(tri, p, implicitCov), b = prop->propagatePoint(tri, p, explicitCov);
+            ASSERT_EQ(STATUS_OK, a.status) << prop->getDefaultName();
+            EXPECT_EQ(0.0, cv::norm(a.mean - b.mean, NORM_INF)) << prop->getDefaultName();
+            EXPECT_EQ(0.0, maxAbs(Mat(a.covariance) - Mat(b.covariance))) << prop->getDefaultName();
+        }
+    }
+    // Given explicitly, it is the image noise and the triangulator's weights stay its own: the unweighted
+    // triangulator of the anisotropic noise predicts a different covariance than the weighted one.
+    InputErrors anisotropic;
+    anisotropic.imagePointCov = covP;
+    const Ptr<ErrorPropagator> lin = LinearizationPropagator::create();
+    const PointUncertainty weighted = lin->propagatePoint(Triangulator::create(rig, covP), p, anisotropic);
+    const PointUncertainty unweighted = lin->propagatePoint(Triangulator::create(rig), p, anisotropic);
+    EXPECT_GT(maxAbs(Mat(weighted.covariance) - Mat(unweighted.covariance)), 1e-3 * maxAbs(Mat(weighted.covariance)));
+}
+
 // ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----
 
 TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)

@@ -476,6 +476,45 @@ TEST(StereoUncertainty_Triangulator, badArgumentsNameTheArgument)
     expectThrowMentioning([&] { Triangulator::create(rig, noArray(), bad); }, "params.cost");
     Mat X;
     expectThrowMentioning([&] { triangulatePoints(rig, Mat::zeros(3, 3, CV_64F), X); }, "imagePoints");
+    Triangulator::Params badCriteria;
+    badCriteria.criteria = TermCriteria(0, 100, 1e-12);
+    expectThrowMentioning([&] { Triangulator::create(rig, noArray(), badCriteria); }, "params.criteria.type");
+    badCriteria.criteria = TermCriteria(TermCriteria::COUNT, 0, 0);
+    expectThrowMentioning([&] { Triangulator::create(rig, noArray(), badCriteria); }, "params.criteria.maxCount");
+    badCriteria.criteria = TermCriteria(TermCriteria::EPS, 0, std::numeric_limits<double>::quiet_NaN());
+    expectThrowMentioning([&] { Triangulator::create(rig, noArray(), badCriteria); }, "params.criteria.epsilon");
+}
+
+TEST(StereoUncertainty_Triangulator, terminationCriteriaAsInCalib3d)
+{
+    // The default: TermCriteria(COUNT + EPS, 100, 1e-12); a part whose flag is not set takes its default, so
+    // COUNT alone and EPS alone (with the default values) give the default's result bit for bit.
+    const Triangulator::Params d;
+    EXPECT_EQ(TermCriteria::COUNT + TermCriteria::EPS, d.criteria.type);
+    EXPECT_EQ(100, d.criteria.maxCount);
+    EXPECT_EQ(1e-12, d.criteria.epsilon);
+    const Ptr<ImageFormationModel> rig = paperRig();
+    std::vector<double> p;
+    ASSERT_TRUE(projectAll(*rig, Vec3d(120, -80, 2500), p));
+    const double noise[4] = {0.7, -1.1, -0.4, 0.9};  // px: a non-zero residual, so the iterations matter
+    for (int i = 0; i < 4; ++i)
+        p[i] += noise[i];
+    Vec3d x0;
+    ASSERT_EQ(STATUS_OK, Triangulator::create(rig)->triangulatePoint(p.data(), x0));
+    for (const TermCriteria& tc : {TermCriteria(TermCriteria::COUNT, 100, 0), TermCriteria(TermCriteria::EPS, 0, 1e-12)})
+    {
+        Triangulator::Params params;
+        params.criteria = tc;
+        Vec3d x;
+        ASSERT_EQ(STATUS_OK, Triangulator::create(rig, noArray(), params)->triangulatePoint(p.data(), x)) << tc.type;
+        EXPECT_EQ(x0, x) << tc.type;
+    }
+    // The criteria are used: a step tolerance of 1 (relative to 1 + |x| = 2500 mm) stops before the optimum.
+    Triangulator::Params loose;
+    loose.criteria = TermCriteria(TermCriteria::EPS, 0, 1.0);
+    Vec3d x;
+    Triangulator::create(rig, noArray(), loose)->triangulatePoint(p.data(), x);
+    EXPECT_NE(x0, x);
 }
 
 }  // namespace

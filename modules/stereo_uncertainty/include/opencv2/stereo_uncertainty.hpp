@@ -8,6 +8,7 @@
 #include "opencv2/stereo_uncertainty/propagation.hpp"
 #include "opencv2/stereo_uncertainty/measurements.hpp"
 #include "opencv2/stereo_uncertainty/io.hpp"
+#include "opencv2/stereo_uncertainty/utility.hpp"
 
 /**
 @defgroup stereo_uncertainty Error estimation for stereoscopic measuring systems
@@ -46,6 +47,7 @@ model).
     @defgroup stereo_uncertainty_propagation Error propagation: linearization, unscented transform, Monte Carlo
     @defgroup stereo_uncertainty_measurements Geometric measurements and their confidence intervals
     @defgroup stereo_uncertainty_io Calibration files
+    @defgroup stereo_uncertainty_utility Utilities: distribution quantiles, interval arithmetic, atomic file writes
 @}
 */
 

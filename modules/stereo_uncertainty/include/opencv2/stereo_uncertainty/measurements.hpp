@@ -7,6 +7,7 @@
 
 #include "opencv2/core.hpp"
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "opencv2/stereo_uncertainty/utility.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -36,108 +37,6 @@ enum MeasurementStatus
 /** @brief Short lower-case name of a #MeasurementStatus or a #Status ("ok", "degenerate", "unbounded",
 "not_finite", or statusName() of a #Status). */
 CV_EXPORTS_W String measurementStatusName(int status);
-
-/** @brief Interval arithmetic (Moore 1966), the tool of the interval analysis of @cite Gorevoy2018 (end of
-section 2), with affine forms for the linear part of a measurement's formula.
-
-The interval methods of MeasurementPropagator describe the confidence region of the M points by decorrelated
-variables e_j in [-1, 1] (see ANALYSIS_INTERVAL): every point coordinate is then an exact affine form
-y_i = c_i + sum_j a_ij e_j. A measurement's Measurement::intervalValue() evaluates its formula on these forms:
-linear operations on affine forms are exact (so a difference of two correlated points keeps its correlation:
-this is how the decorrelating transform is "carried into the formula of r"), and the non-linear operations are
-done in interval arithmetic on the forms' ranges.
-
-**Dependency problem.** Interval arithmetic treats every occurrence of a variable as independent: x - x over
-[0, 1] gives [-1, 1], not 0, and sqr(x) + sqr(y) of two intervals that share e_j is wider than the true range.
-The enclosures are rigorous but not tight. The built-in measurements reduce the problem by forming the
-differences of points exactly (affine) before any non-linear operation; what remains (the coupling of the
-components of those differences) makes the bounds conservative: at least as wide as the exact range over the
-box, which is at least as wide as the exact range over the ellipsoid (ANALYSIS_ELLIPSOID).
-
-**Rounding.** Every operation rounds its bounds outward by one unit in the last place (two for acos and
-atan2), so the enclosures hold in floating point too (the C library's sqrt is correctly rounded, acos and
-atan2 are accurate to about one ulp).
- */
-namespace ia {
-
-/** @brief A closed interval [lo, hi] of real numbers (lo <= hi; lo = -inf or hi = +inf for unbounded ones).
-Constructing from a double gives the point interval; the arithmetic operators and functions below return an
-enclosure of the set {f(x, y) : x in X, y in Y}. */
-struct CV_EXPORTS Interval
-{
-    double lo;  //!< lower bound (may be -inf)
-    double hi;  //!< upper bound (may be +inf)
-    //! [0, 0].
-    Interval() : lo(0), hi(0) {}
-    //! The point interval [v, v] (explicit: a double never turns into an interval silently).
-    explicit Interval(double v) : lo(v), hi(v) {}
-    //! [lo_, hi_]. @throws cv::Exception (StsBadArg) when lo_ > hi_ or a bound is NaN.
-    Interval(double lo_, double hi_);
-    //! The midpoint (lo + hi) / 2.
-    double mid() const { return 0.5 * (lo + hi); }
-    //! hi - lo.
-    double width() const { return hi - lo; }
-    //! lo <= v <= hi.
-    bool contains(double v) const { return lo <= v && v <= hi; }
-    //! Both bounds finite.
-    bool isBounded() const;
-    //! (-inf, +inf).
-    static Interval entire();
-};
-
-//! [a.lo + b.lo, a.hi + b.hi].
-CV_EXPORTS Interval operator+(const Interval& a, const Interval& b);
-//! [a.lo - b.hi, a.hi - b.lo].
-CV_EXPORTS Interval operator-(const Interval& a, const Interval& b);
-//! [-a.hi, -a.lo].
-CV_EXPORTS Interval operator-(const Interval& a);
-//! The smallest and largest of the four products of bounds; entire() if a factor is unbounded.
-CV_EXPORTS Interval operator*(const Interval& a, const Interval& b);
-//! Division; a divisor interval that contains 0 gives entire() (no finite enclosure).
-CV_EXPORTS Interval operator/(const Interval& a, const Interval& b);
-//! a + [b, b].
-CV_EXPORTS Interval operator+(const Interval& a, double b);
-//! [a, a] * b.
-CV_EXPORTS Interval operator*(double a, const Interval& b);
-//! x^2: {x^2 : x in a}, tighter than a * a when a contains 0 (no dependency problem).
-CV_EXPORTS Interval sqr(const Interval& a);
-//! sqrt of the part of a that is >= 0 (a sum of squares may dip below 0 only by rounding); [0, 0] if hi < 0.
-CV_EXPORTS Interval sqrt(const Interval& a);
-//! {|x| : x in a}.
-CV_EXPORTS Interval abs(const Interval& a);
-//! acos of a clipped to [-1, 1], in [0, pi] (rad).
-CV_EXPORTS Interval acos(const Interval& a);
-/** The angle atan2(y, x) (rad) of the points of the box x times y, for y.lo >= 0 (the upper half plane, as for
-an angle between two vectors: y = |u x v|, x = u.v): a sub-interval of [0, pi]; [0, pi] when the box contains
-the origin. @throws cv::Exception (StsBadArg) when y.lo < 0. */
-CV_EXPORTS Interval atan2(const Interval& y, const Interval& x);
-
-/** @brief An affine form x = center + sum_j coeffs[j] e_j + [-err, err], each e_j in [-1, 1] (shared by all
-forms of one evaluation). Linear operations are exact in the e_j (err collects rounding); range() gives the
-exact interval of the form over the box. */
-struct CV_EXPORTS AffineForm
-{
-    //! The constant 0.
-    AffineForm() : center(0), err(0) {}
-    //! The constant c (no e_j).
-    explicit AffineForm(double c) : center(c), err(0) {}
-    double center;               //!< the value at e = 0
-    std::vector<double> coeffs;  //!< coefficient of e_j (missing trailing entries are 0)
-    double err;  //!< >= 0: a bound on the accumulated rounding error
-    //! [center - sum |coeffs| - err, center + sum |coeffs| + err], rounded outward.
-    Interval range() const;
-};
-
-//! Exact sum (coefficient-wise).
-CV_EXPORTS AffineForm operator+(const AffineForm& a, const AffineForm& b);
-//! Exact difference: the shared e_j cancel (x - x is 0).
-CV_EXPORTS AffineForm operator-(const AffineForm& a, const AffineForm& b);
-//! Exact negation.
-CV_EXPORTS AffineForm operator-(const AffineForm& a);
-//! Exact scaling.
-CV_EXPORTS AffineForm operator*(double s, const AffineForm& a);
-
-}  // namespace ia
 
 /** @brief A geometric measurement: a scalar function r of M world points (section 2 of @cite Gorevoy2018).
 
@@ -325,10 +224,8 @@ enum MeasurementAnalysis
 
 Both turn the confidence ellipsoid into the ball |z|^2 <= chi2_d(P), whose circumscribed box
 |z_j| <= sqrt(chi2_d(P)) is the default region; they differ in the box (any rotation of z keeps the ball but
-turns the box), and interval arithmetic's bound depends on it. On the paper's 1 mm x-segment at z = 10 mm the
-principal axes happened to give [0.980, 1.038] mm for the UT's points and [0.971, 1.063] for linearization's
-(whose exactly repeated eigenvalues the eigensolver resolved differently); the symmetric square root gives
-[0.971, 1.065] for both.
+turns the box), and interval arithmetic's bound depends on it (see @ref stereo_uncertainty_methods_measurements
+for the size of the effect on the paper's segment).
  */
 enum MeasurementDecorrelation
 {
@@ -452,8 +349,11 @@ UnscentedPropagator or MonteCarloPropagator, with its parameters) and one #Measu
 | unscented | eq. (14), E[r] -+ z_P sigma_r | UT + interval analysis (the paper's) | exact range, UT points |
 | Monte Carlo | percentile and shortest intervals, histogram | (points' MC moments) | (points' MC moments) |
 
-For Monte Carlo, Params::probability replaces MonteCarloPropagator::Params::probability (the other parameters,
-numSamples, seed, ..., are the propagator's).
+The propagator is used through ErrorPropagator::propagateFunction(), so any propagator works, a user's own
+too (a method that reports samples gets the sample-based intervals of the Monte Carlo row). Its parameters are
+used as they are: the intervals have this object's Params::probability (asked for in the call,
+PropagationOptions), and MonteCarloPropagator::Params::probability and keepSamples apply to its point results
+only.
 
 **Thread safety.** Immutable after create(); estimate() may be called concurrently.
  */
@@ -482,7 +382,7 @@ public:
         CV_PROP_RW bool keepSamples;      //!< Monte Carlo: keep the samples of r. Default false.
     };
 
-    /** @param propagator how the points are estimated (one of the module's propagators).
+    /** @param propagator how the points are estimated (any ErrorPropagator).
     @param params the analysis and its settings.
     @throws cv::Exception (StsNullPtr) for a null propagator, (StsOutOfRange) naming the field for a
     probability outside (0, 1), an unknown analysis or region, degreesOfFreedom < 0, histogramBins < 1. */
@@ -491,7 +391,7 @@ public:
 
     //! The parameters it was created with.
     CV_WRAP virtual MeasurementPropagator::Params getParams() const = 0;
-    //! The propagator it was created with (for Monte Carlo, the one given, not the internal copy).
+    //! The propagator it was created with.
     CV_WRAP virtual Ptr<ErrorPropagator> getPropagator() const = 0;
 
     /** @brief The error of measurement r of M points.

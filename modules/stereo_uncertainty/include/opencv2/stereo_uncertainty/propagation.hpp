@@ -33,9 +33,13 @@ p^j = (u0, v0, u1, v1, ...) over the N views.
 struct CV_EXPORTS_W_SIMPLE InputErrors
 {
     CV_WRAP InputErrors() {}
-    /** Sigma_p, px^2. Per point (the same for every point, points independent): empty (identity, sigma_p =
-    1 px), 1x1 (sigma_p^2 I), 2N x 2 (each view's 2x2 block) or 2N x 2N; or for M points jointly 2NM x 2NM.
-    Must be symmetric positive definite. */
+    /** Sigma_p, px^2, the covariance of the true image noise. Empty (the default): the triangulator's
+    (Triangulator::getImagePointCov(), the identity, sigma_p = 1 px, when the triangulator was created without
+    one), since the triangulator's weights and the image noise are the same matrix in most studies. Otherwise
+    per point (the same for every point, points independent): 1x1 (sigma_p^2 I), 2N x 2 (each view's 2x2
+    block) or 2N x 2N; or for M points jointly 2NM x 2NM. Must be symmetric positive definite. Give it
+    explicitly to study a triangulator whose weights are not the noise (e.g. unweighted triangulation of
+    anisotropic noise). */
     CV_PROP_RW Mat imagePointCov;
     //! E[p - p-bar], px: empty (zero), 2N values (the same for every point) or 2NM values.
     CV_PROP_RW Mat imagePointBias;
@@ -121,10 +125,72 @@ struct CV_EXPORTS_W_SIMPLE PointSetUncertainty
     CV_WRAP PointUncertainty point(int j) const;
 };
 
+/** @brief A function g of M world points measured together, whose error ErrorPropagator::propagateFunction()
+estimates: the points themselves (propagatePoints()), a geometric measurement (MeasurementPropagator), or your own.
+
+The points are y = (x^1, ..., x^M), 3M values point-major (x1, y1, z1, x2, ...), world frame, mm; g has q
+outputs. A function is written for a given M (the rows of the image points it is propagated with).
+
+**Thread safety.** value() and jacobian() are called concurrently (Monte Carlo and the unscented transform
+evaluate in parallel): they must not modify shared state.
+ */
+class CV_EXPORTS PointFunction
+{
+public:
+    virtual ~PointFunction();
+    //! Number of outputs q.
+    virtual int dims() const = 0;
+    /** @brief g(y).
+    @param y 3M values, point-major, mm.
+    @param g output, q values.
+    @return STATUS_OK (0), or a non-zero status saying why g is not defined at y (e.g. MEASUREMENT_DEGENERATE).
+    A propagator reports it as the status of its result; Monte Carlo counts the sample as failed instead. */
+    virtual int value(const double* y, double* g) const = 0;
+    /** @brief dg/dy, q x 3M row-major (used by linearization).
+    @return as value(). */
+    virtual int jacobian(const double* y, double* J) const = 0;
+};
+
+/** @brief What the caller of ErrorPropagator::propagateFunction() asks for besides the moments of g. The
+propagator's own parameters are never changed: these apply to the one call. */
+struct CV_EXPORTS PropagationOptions
+{
+    PropagationOptions() : probability(0), keepSamples(false) {}
+    /** P of the percentile intervals of a method that samples (MonteCarloStatistics::lower and upper, and in
+    MonteCarloPropagator's adaptive mode the bounds whose convergence it monitors), in (0, 1); 0 (default): the
+    propagator's own (MonteCarloPropagator::Params::probability). Ignored by the methods without samples. */
+    double probability;
+    /** Return the samples of g in MonteCarloStatistics::samples (a method that samples; also when its own
+    parameters do not keep them). Default false. */
+    bool keepSamples;
+};
+
+//! What a propagator estimates of a function g of the points (ErrorPropagator::propagateFunction()).
+struct CV_EXPORTS FunctionUncertainty
+{
+    FunctionUncertainty() : status(STATUS_OK), method(METHOD_LINEARIZATION) {}
+    /** STATUS_OK, a #Status of the triangulation (of the nominal points or of a sigma point), or g's own status.
+    When not STATUS_OK only nominalPoints may be set (and is empty if the nominal triangulation failed). */
+    int status;
+    int method;      //!< the #PropagationMethod of the propagator (or a user propagator's own value)
+    Mat mean;        //!< q x 1 CV_64F, E[g(x^)]
+    Mat covariance;  //!< q x q CV_64F, Cov[g(x^)]
+    /** M x 3 CV_64F, T(p-bar, k-bar): the points triangulated from the true image points with the model's
+    calibration (world frame, mm); empty when that triangulation failed (status says why). */
+    Mat nominalPoints;
+    /** Monte Carlo extras (d = q); for a method without samples all zero/empty. monteCarlo.samples holds the
+    samples of g when PropagationOptions::keepSamples asked for them (or the propagator's own parameters keep them). */
+    MonteCarloStatistics monteCarlo;
+};
+
 /** @brief Estimates the error of triangulated points from the errors of the image points and of the calibration.
 
 One interface for the three methods of @cite Gorevoy2018 (linearization, the unscented transform, Monte
 Carlo), for any model and any triangulation cost: the triangulator passed in is the algorithm T.
+
+**Your own method.** Derive from ErrorPropagator and implement method() and propagateFunction(): the points
+(propagatePoints(), propagatePoint(), propagateBatch()) and the measurements (MeasurementPropagator) then use
+it as they use the built-in ones.
 
 **Thread safety.** Immutable after create(); the const methods may be called concurrently.
  */
@@ -134,6 +200,21 @@ public:
     //! The #PropagationMethod.
     CV_WRAP virtual int method() const = 0;
 
+    /** @brief The error of a function g of M world points measured together: the core every other method of
+    the class and MeasurementPropagator are built on.
+    @param triangulator the algorithm T (its model, cost and weights).
+    @param imagePoints the true image points p-bar, M x 2N (one point per row), px.
+    @param errors the image and calibration errors.
+    @param g the function of the M points (PointFunction).
+    @param options what the caller needs of a method that samples (the probability of its percentile intervals,
+    the samples).
+    @throws cv::Exception as propagatePoints(), and (StsOutOfRange) naming options.probability when it is
+    neither 0 nor in (0, 1). A failure of T or of g is a status, not an exception.
+     */
+    virtual FunctionUncertainty propagateFunction(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                                  const InputErrors& errors, const PointFunction& g,
+                                                  const PropagationOptions& options = PropagationOptions()) const = 0;
+
     /** @brief The joint error of M world points measured together (eq. (11) and the stacked UT).
     @param triangulator the algorithm T (its model, cost and weights).
     @param imagePoints the true image points p-bar, M x 2N (one point per row), px.
@@ -141,10 +222,11 @@ public:
     @param truePoints optional M x 3 true world points x-bar (mm) for the bias; default T(p-bar, k-bar).
     @throws cv::Exception for inputs of the wrong size, covariances that are not symmetric PSD (PD for
     Sigma_p) or not finite. A failure of T on the nominal data is a status, not an exception.
+    The default is propagateFunction() of the identity.
      */
     CV_WRAP virtual PointSetUncertainty propagatePoints(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
                                                         const InputErrors& errors,
-                                                        InputArray truePoints = noArray()) const = 0;
+                                                        InputArray truePoints = noArray()) const;
 
     //! The error of one world point: propagatePoints() with M = 1. imagePoints has 2N values.
     CV_WRAP PointUncertainty propagatePoint(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
@@ -257,8 +339,13 @@ public:
                            batchSize(10000), maxSamples(10000000) {}
         CV_PROP_RW int numSamples;      //!< samples in the fixed mode, >= 2. Default 10^5 (the paper's).
         CV_PROP_RW int seed;            //!< random seed. Default 20181206. int: OpenCV 4.6's cv2 cannot set int64
-        CV_PROP_RW double probability;  //!< P of the percentile intervals, in (0, 1). Default 0.9545 (2 sigma).
-        CV_PROP_RW bool keepSamples;    //!< keep the estimates and their Mahalanobis distances. Default false.
+        /** P of the percentile intervals of MonteCarloStatistics, in (0, 1). Default 0.9545 (2 sigma). A
+        caller of propagateFunction() may ask for another P for its call (PropagationOptions::probability), as
+        MeasurementPropagator does with its own Params::probability. */
+        CV_PROP_RW double probability;
+        /** Keep the estimates and their Mahalanobis distances in MonteCarloStatistics. Default false.
+        (propagateFunction() also keeps them when its caller asks, PropagationOptions::keepSamples.) */
+        CV_PROP_RW bool keepSamples;
         /** Adaptive mode: the numerical tolerance delta (mm, or the measurement's unit) of every reported figure;
         0 (default) = fixed mode with numSamples. */
         CV_PROP_RW double tolerance;
@@ -299,14 +386,6 @@ CV_EXPORTS_W void estimateStereoPointUncertainty(InputArray cameraMatrix1, Input
                                                  InputArray imagePointCov, InputArray calibrationCov,
                                                  OutputArray points3d, OutputArray pointCovs,
                                                  OutputArray status = noArray(), int method = METHOD_LINEARIZATION);
-
-/** @brief Quantile of the chi-squared distribution with `dof` degrees of freedom (Boost.Math).
-@throws cv::Exception StsOutOfRange unless 0 < probability < 1 and dof >= 1. */
-CV_EXPORTS_W double chiSquaredQuantile(double probability, int dof);
-
-/** @brief Quantile of the standard normal distribution (Boost.Math): z with Phi(z) = probability.
-@throws cv::Exception StsOutOfRange unless 0 < probability < 1. */
-CV_EXPORTS_W double normalQuantile(double probability);
 
 //! @}
 

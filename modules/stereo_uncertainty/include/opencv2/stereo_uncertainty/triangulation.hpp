@@ -50,11 +50,12 @@ public:
         CV_WRAP Params();
         //! A #TriangulationCost. Default COST_DEFAULT.
         CV_PROP_RW int cost;
-        //! Maximum number of Levenberg-Marquardt iterations. Default 100.
-        CV_PROP_RW int maxIterations;
-        /** Convergence: stop when the step is below this (mm), relative to 1 + |x|. Default 1e-12, so that
-        noise-free points come back to about 1e-10 of their distance. */
-        CV_PROP_RW double tolerance;
+        /** Termination of Levenberg-Marquardt (cv::LMSolver), as in calib3d: criteria.maxCount is the maximum
+        number of iterations (TermCriteria::COUNT), criteria.epsilon the step below which it stops
+        (TermCriteria::EPS), relative to 1 + |x| (mm). A part whose flag is not set takes its default. Default
+        TermCriteria(COUNT + EPS, 100, 1e-12), so that noise-free points come back to about 1e-10 of their
+        distance. */
+        CV_PROP_RW TermCriteria criteria;
     };
 
     /** @brief Creates a triangulator for a model.
@@ -62,7 +63,8 @@ public:
     @param imagePointCov Sigma_p in one of the forms above (px^2).
     @param params cost and convergence settings.
     @throws cv::Exception naming the argument for a null model, fewer than 2 views, a covariance of the
-    wrong size, not symmetric positive definite, or not finite.
+    wrong size, not symmetric positive definite, or not finite, and naming params.criteria when neither
+    TermCriteria::COUNT nor TermCriteria::EPS is set, maxCount < 1 or epsilon is not positive and finite.
      */
     CV_WRAP static Ptr<Triangulator> create(const Ptr<ImageFormationModel>& model,
                                             InputArray imagePointCov = noArray(),

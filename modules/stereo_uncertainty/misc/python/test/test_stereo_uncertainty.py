@@ -104,7 +104,9 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
         """The nested Triangulator::Params struct and the Triangulator class are usable from Python."""
         params = cv.stereo_uncertainty.Triangulator.Params()
         self.assertEqual(params.cost, cv.stereo_uncertainty.COST_DEFAULT)
-        self.assertEqual(params.maxIterations, 100)
+        criteria_type, max_count, epsilon = params.criteria
+        self.assertEqual(criteria_type, cv.TERM_CRITERIA_COUNT + cv.TERM_CRITERIA_EPS)
+        self.assertEqual((max_count, epsilon), (100, 1e-12))
         params.cost = cv.stereo_uncertainty.COST_RAY_DISTANCE
         model = paper_rig()
         sigma_p = 0.5  # px: any positive value, the solution of noise-free points does not depend on it

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Builds the HTML documentation (API reference of the module, tutorial, methods, prism model) with Doxygen.
 #   doc/build_docs.sh [OUTPUT_DIR]      (default: build/doc; the pages are OUTPUT_DIR/html/index.html)
-# Installs what is missing with apt-get (Debian 12: doxygen; bibtex, from texlive-binaries, for @cite; perl),
-# then fails with the warnings on stderr if Doxygen reports any warning. No LaTeX, no dot: a few seconds.
+# Installs what is missing with apt-get (Debian 12: doxygen; bibtex, from texlive-binaries, for @cite; perl;
+# libjs-mathjax), then fails with the warnings on stderr if Doxygen reports any warning. No LaTeX, no dot: a few
+# seconds. The formulas are rendered by Debian's MathJax 2, copied into OUTPUT_DIR/html/mathjax (no CDN): the
+# pages work offline and can be published as they are.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 OUT="${1:-$ROOT/build/doc}"
@@ -11,10 +13,12 @@ OUT="$(cd "$OUT" && pwd)"
 
 # command -> Debian package that provides it
 declare -A NEEDED=([doxygen]=doxygen [bibtex]=texlive-binaries [perl]=perl)
+MATHJAX=/usr/share/javascript/mathjax  # Debian's libjs-mathjax
 missing=()
 for cmd in "${!NEEDED[@]}"; do
   command -v "$cmd" >/dev/null 2>&1 || missing+=("${NEEDED[$cmd]}")
 done
+[ -f "$MATHJAX/MathJax.js" ] || missing+=(libjs-mathjax)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "build_docs.sh: installing ${missing[*]}"
   sudo=""
@@ -49,4 +53,11 @@ if ! grep -q 'CITEREF_Gorevoy2018' "$OUT/html/citelist.html"; then
   echo "build_docs.sh: the bibliography (citelist.html) is empty: bibtex did not run" >&2
   exit 1
 fi
+# MathJax (Doxyfile: MATHJAX_RELPATH = mathjax): what the pages' configuration loads (tex2jax, TeX input,
+# HTML-CSS output with the TeX web fonts, and the extensions they pull in), ~8 MB of the 54 MB package.
+mkdir -p "$OUT/html/mathjax/jax/output" "$OUT/html/mathjax/fonts/HTML-CSS"
+cp -RL "$MATHJAX/MathJax.js" "$MATHJAX/extensions" "$OUT/html/mathjax/"
+cp -RL "$MATHJAX/jax/input" "$MATHJAX/jax/element" "$OUT/html/mathjax/jax/"
+cp -RL "$MATHJAX/jax/output/HTML-CSS" "$OUT/html/mathjax/jax/output/"
+cp -RL "$MATHJAX/fonts/HTML-CSS/TeX" "$OUT/html/mathjax/fonts/HTML-CSS/"
 echo "build_docs.sh: $OUT/html/index.html (no warnings, ${seconds} s)"

@@ -25,4 +25,14 @@ grep -q 'citelist.html#CITEREF_Gorevoy2018' "$HTML/group__stereo__uncertainty.ht
 # The tutorial includes the C++ sample it walks through.
 grep -q 'propagatePoint' "$HTML/tutorial_stereo_uncertainty_rig_accuracy.html" 2>/dev/null \
   && pass "the tutorial includes samples/stereo_calib_uncertainty.cpp" || fail "the tutorial lacks the sample's code"
+# The formulas work offline: MathJax comes from Debian's libjs-mathjax, copied next to the pages, and no page
+# loads anything from the network.
+[ -s "$HTML/mathjax/MathJax.js" ] && [ -s "$HTML/mathjax/jax/output/HTML-CSS/jax.js" ] \
+  && [ -s "$HTML/mathjax/jax/input/TeX/jax.js" ] && [ -s "$HTML/mathjax/extensions/tex2jax.js" ] \
+  && ls "$HTML/mathjax/fonts/HTML-CSS/TeX/woff/MathJax_Main-Regular.woff" >/dev/null 2>&1 \
+  && pass "MathJax is in html/mathjax ($(du -sh "$HTML/mathjax" | cut -f1))" || fail "html/mathjax is incomplete"
+grep -q 'src="mathjax/MathJax.js"' "$HTML/stereo_uncertainty_linearization.html" 2>/dev/null \
+  && pass "the pages load mathjax/MathJax.js" || fail "stereo_uncertainty_linearization.html does not load mathjax/MathJax.js"
+remote=$(grep -l -E '<script[^>]+src="(https?:)?//' "$HTML"/*.html 2>/dev/null | head -3 || true)
+[ -z "$remote" ] && pass "no page loads a script from the network" || fail "pages load remote scripts: $remote"
 finish

@@ -79,7 +79,7 @@ struct CV_EXPORTS_W_SIMPLE MonteCarloStatistics
     CV_PROP_RW double ksStatistic;
     /** 1.628 / sqrt(n): Kolmogorov's asymptotic 1% critical value for a fully specified distribution. The
     distances use the sample mean and covariance, which makes ksStatistic smaller (Lilliefors), so this bound is
-    conservative: the simulated 1% value for d = 3 is about 1.23 / sqrt(n). */
+    conservative (see @ref stereo_uncertainty_monte_carlo). */
     CV_PROP_RW double ksCriticalValue;
     CV_PROP_RW Mat samples;      //!< (numSamples - numFailed) x d estimates, when MonteCarloPropagator::Params::keepSamples
     CV_PROP_RW Mat mahalanobis;  //!< their squared Mahalanobis distances, same rows, when keepSamples

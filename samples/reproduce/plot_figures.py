@@ -40,6 +40,14 @@ def ellipse(cxx, cxz, czz, q):
     return V @ (np.sqrt(np.maximum(w, 0) * q)[:, None] * circle)
 
 
+def save(fig, title, dst, name):
+    """The figure's title, then the PNG dst/name (100 dpi), and the figure closed."""
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, name), dpi=100)
+    plt.close(fig)
+
+
 def fig5(src, dst):
     systems = [s for s in SYSTEM_TITLES if have(os.path.join(src, "fig5_%s.csv" % s))]
     if not systems:
@@ -65,10 +73,7 @@ def fig5(src, dst):
             ax.axis("equal")
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
-    fig.suptitle("Fig. 5: mean and 0.9545 confidence ellipse of (x, z)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig5_point_ellipses.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 5: mean and 0.9545 confidence ellipse of (x, z)", dst, "fig5_point_ellipses.png")
 
 
 def fig6(src, dst):
@@ -99,10 +104,8 @@ def fig6(src, dst):
         ax.set_title(SYSTEM_TITLES[s], fontsize=10)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=8, loc="lower right")
-    fig.suptitle("Fig. 6: standard deviation of z versus z for several sigma_p (point on the axis)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig6_sigma_z.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 6: standard deviation of z versus z for several sigma_p (point on the axis)", dst,
+         "fig6_sigma_z.png")
 
 
 def fig7(src, dst):
@@ -121,10 +124,7 @@ def fig7(src, dst):
         ax.set_title(SYSTEM_TITLES[s] + ", edge point", fontsize=10)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle("Fig. 7: Monte Carlo Mahalanobis distances against chi2(3)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig7_mahalanobis.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 7: Monte Carlo Mahalanobis distances against chi2(3)", dst, "fig7_mahalanobis.png")
 
 
 SEGMENT_TITLES = {"x": "x-segment (-0.5, 0, z) - (0.5, 0, z)", "z": "z-segment (0, 0, z - 0.5) - (0, 0, z + 0.5)"}
@@ -158,11 +158,8 @@ def fig8(src, dst):
             ax.set_title("%s, %s" % (SEGMENT_TITLES[o], label), fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7, loc="upper left")
-    fig.suptitle("Fig. 8: 1 mm segment on the endoscope, sigma_p = 0.3 px: estimates and 0.9545 intervals versus z",
-                 fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig8_segment_intervals.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 8: 1 mm segment on the endoscope, sigma_p = 0.3 px: estimates and 0.9545 intervals versus z",
+         dst, "fig8_segment_intervals.png")
 
 
 def fig9(src, dst):
@@ -183,10 +180,8 @@ def fig9(src, dst):
         ax.set_title("%s, z = %g mm" % (SEGMENT_TITLES[o], z), fontsize=9)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle("Fig. 9: distribution of the estimated segment length (endoscope, sigma_p = 0.3 px)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig9_segment_histograms.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 9: distribution of the estimated segment length (endoscope, sigma_p = 0.3 px)", dst,
+         "fig9_segment_histograms.png")
 
 
 def fig10(src, dst):
@@ -211,10 +206,8 @@ def fig10(src, dst):
         ax.set_title(SEGMENT_TITLES[o], fontsize=9)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, ncol=2, loc="upper left")
-    fig.suptitle("Fig. 10: the unscented transform with kappa = 0 ... 8 (endoscope, sigma_p = 0.3 px)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(os.path.join(dst, "fig10_kappa.png"), dpi=100)
-    plt.close(fig)
+    save(fig, "Fig. 10: the unscented transform with kappa = 0 ... 8 (endoscope, sigma_p = 0.3 px)", dst,
+         "fig10_kappa.png")
 
 
 def main():

@@ -88,27 +88,33 @@ double paperCost(const ImageFormationModel& model, int cost, const std::vector<d
     return Mat(b.t() * covBpinv * b).at<double>(0);
 }
 
-TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperRig)
+//! With either cost (weights sigma_p^2 I), every noise-free point comes back to within kNoiseFreeTolMm.
+void expectNoiseFreePointsComeBack(const Ptr<ImageFormationModel>& model, double sigmaP, const std::vector<Vec3d>& pts)
 {
-    const Ptr<ImageFormationModel> rig = paperRig();
-    const std::vector<Vec3d> pts = rigVolume(*rig);
-    ASSERT_GT(pts.size(), 100u);
     for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
     {
         Triangulator::Params params;
         params.cost = cost;
-        const Ptr<Triangulator> tri = Triangulator::create(rig, Mat(1, 1, CV_64F, Scalar(1.0)), params);
+        const Ptr<Triangulator> tri = Triangulator::create(model, Mat(1, 1, CV_64F, Scalar(sigmaP * sigmaP)), params);
         double worst = 0;
         for (const Vec3d& X : pts)
         {
             std::vector<double> p;
-            ASSERT_TRUE(projectAll(*rig, X, p));
+            ASSERT_TRUE(projectAll(*model, X, p));
             Vec3d x;
             ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x)) << "cost " << cost << " X " << X;
             worst = std::max(worst, cv::norm(x - X));
         }
         EXPECT_LT(worst, kNoiseFreeTolMm) << "cost " << cost;
     }
+}
+
+TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperRig)
+{
+    const Ptr<ImageFormationModel> rig = paperRig();
+    const std::vector<Vec3d> pts = rigVolume(*rig);
+    ASSERT_GT(pts.size(), 100u);
+    expectNoiseFreePointsComeBack(rig, 1.0, pts);
 }
 
 //! Points over the paper endoscope's working volume (z 10..40 mm) that both channels see.
@@ -134,22 +140,7 @@ TEST(StereoUncertainty_Triangulator, noiseFreePointsComeBackOnPaperEndoscope)
     const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
     const std::vector<Vec3d> pts = endoscopeVolume(*endo);
     ASSERT_GT(pts.size(), 150u);
-    for (int cost : {COST_RAY_DISTANCE, COST_REPROJECTION})
-    {
-        Triangulator::Params params;
-        params.cost = cost;
-        const Ptr<Triangulator> tri = Triangulator::create(endo, Mat(1, 1, CV_64F, Scalar(0.09)), params);
-        double worst = 0;
-        for (const Vec3d& X : pts)
-        {
-            std::vector<double> p;
-            ASSERT_TRUE(projectAll(*endo, X, p));
-            Vec3d x;
-            ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.data(), x)) << "cost " << cost << " X " << X;
-            worst = std::max(worst, cv::norm(x - X));
-        }
-        EXPECT_LT(worst, kNoiseFreeTolMm) << "cost " << cost;
-    }
+    expectNoiseFreePointsComeBack(endo, 0.3, pts);
     EXPECT_EQ((int)COST_RAY_DISTANCE, Triangulator::create(endo)->getCost());
 }
 

@@ -7,13 +7,14 @@ Plain unittest (no OpenCV tests_common), so it runs from anywhere; OpenCV's own 
 too. If SU_EXPECT_CV2_UNDER is set, cv2 must be imported from below that directory (not some installed cv2).
 """
 import os
+import tempfile
 import unittest
 
 import numpy as np
 import cv2 as cv
 
-# Noise-free triangulation is limited by the Levenberg-Marquardt stopping rule (Triangulator::Params::tolerance
-# = 1e-12 relative to 1 + |x|, i.e. ~3e-9 mm at 2.5 m) and by double rounding; 1e-6 mm leaves a wide margin yet
+# Noise-free triangulation is limited by the Levenberg-Marquardt stopping rule (Triangulator::Params::criteria,
+# epsilon = 1e-12 relative to 1 + |x|, i.e. ~3e-9 mm at 2.5 m) and by double rounding; 1e-6 mm leaves a wide margin yet
 # is far below any real error (a 1 px error moves a point at 2.5 m by ~0.6 mm along x, more along z).
 TRIANGULATION_TOL_MM = 1e-6
 # The model's projection and cv.projectPoints evaluate the same closed-form formula in double precision: they
@@ -134,6 +135,85 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
         monte_carlo.seed = 12345  # an integer field settable from Python (OpenCV 4.6 has no int64 setter)
         monte_carlo.numSamples = 1000
         self.assertEqual(cv.stereo_uncertainty.MonteCarloPropagator.create(monte_carlo).getParams().seed, 12345)
+
+    def test_segmentMeasurementAndItsIntervals(self):
+        """The paper's 1 mm x-segment at z = 10 mm on the endoscope, sigma_p = 0.3 px (section 3): the measurement,
+        its moments and the interval analyses through MeasurementPropagator, and the Interval struct."""
+        su = cv.stereo_uncertainty
+        endoscope = su.builtinModel("paper-endoscope")
+        ends = np.array([[-0.5, 0.0, 10.0], [0.5, 0.0, 10.0]])
+        segment = su.SegmentLength.create()
+        self.assertEqual((segment.kind(), segment.numPoints(), segment.unit()), ("length", 2, "mm"))
+        status, length, gradient = segment.evaluate(ends)
+        self.assertEqual(status, su.MEASUREMENT_OK)
+        self.assertAlmostEqual(length, 1.0, places=15)
+        np.testing.assert_allclose(gradient.ravel(), [-1, 0, 0, 1, 0, 0], rtol=0, atol=1e-15)
+
+        triangulator = su.Triangulator_create(endoscope, np.array([[0.3 ** 2]]))
+        errors = su.InputErrors()  # imagePointCov empty: the triangulator's
+        image_points = stacked_image_points(endoscope, ends)
+        linear = su.estimateMeasurementUncertainty(su.LinearizationPropagator.create(), triangulator, segment,
+                                                   image_points, errors, ends, 0.9545, su.ANALYSIS_MOMENTS)
+        self.assertEqual(linear.status, su.MEASUREMENT_OK)
+        self.assertAlmostEqual(linear.trueValue, 1.0, places=12)
+        z = su.normalQuantile(0.5 * (1 + 0.9545))
+        self.assertAlmostEqual(linear.interval.lower, linear.mean - z * linear.sigma, places=12)
+        self.assertAlmostEqual(linear.interval.upper, linear.mean + z * linear.sigma, places=12)
+        self.assertEqual(linear.interval.probability, 0.9545)
+
+        params = su.MeasurementPropagator.Params()
+        params.analysis = su.ANALYSIS_INTERVAL
+        interval = su.MeasurementPropagator.create(su.UnscentedPropagator.create(), params).estimate(
+            triangulator, segment, image_points, errors, ends)
+        params.analysis = su.ANALYSIS_ELLIPSOID
+        ellipsoid = su.MeasurementPropagator.create(su.UnscentedPropagator.create(), params).estimate(
+            triangulator, segment, image_points, errors, ends)
+        self.assertEqual((interval.status, ellipsoid.status), (su.MEASUREMENT_OK, su.MEASUREMENT_OK))
+        # doc/methods/methods.markdown: [0.971, 1.065] mm; the C++ tool gives [0.9714175, 1.0651880] (`measure
+        # --calib paper-endoscope --kind length --points="-0.5,0,10;0.5,0,10" --sigma-p 0.3`): the same numbers.
+        self.assertAlmostEqual(interval.interval.lower, 0.9714175, delta=1e-6)
+        self.assertAlmostEqual(interval.interval.upper, 1.0651880, delta=1e-6)
+        # The ellipsoid is inside the box: its exact range is inside interval arithmetic's enclosure.
+        self.assertGreaterEqual(ellipsoid.interval.lower, interval.interval.lower)
+        self.assertLessEqual(ellipsoid.interval.upper, interval.interval.upper)
+        self.assertTrue(interval.interval.contains(1.0))
+        self.assertAlmostEqual(interval.interval.width(), interval.interval.upper - interval.interval.lower,
+                               places=15)
+        self.assertEqual(interval.points.mean.shape, (2, 3))
+
+        made = su.Interval()
+        made.lower, made.upper, made.probability = 1.0, 3.0, 0.5
+        self.assertEqual((made.width(), made.contains(2.0), made.contains(3.5)), (2.0, True, False))
+
+    def test_calibrationFileRoundTrip(self):
+        """writeCalibration then readCalibration gives back the model, its calibration covariance and Sigma_p,
+        and leaves no temporary file next to the file."""
+        su = cv.stereo_uncertainty
+        model = paper_rig()
+        n = len(model.paramNames())
+        rng = np.random.default_rng(5)
+        a = rng.standard_normal((n, n)) * 1e-3
+        calibration = su.Calibration()
+        calibration.model = model
+        covariance = a @ a.T + 1e-6 * np.eye(n)
+        calibration.paramCovariance = 0.5 * (covariance + covariance.T)  # symmetric to the bit
+        calibration.imagePointCovariance = np.diag([0.09, 0.04, 0.16, 0.25])
+        with tempfile.TemporaryDirectory() as directory:
+            for name in ("rig.yml", "rig.json", "rig.xml"):
+                path = os.path.join(directory, name)
+                su.writeCalibration(path, calibration)
+                back = su.readCalibration(path)
+                self.assertEqual(back.model.paramNames(), model.paramNames(), name)
+                np.testing.assert_array_equal(back.model.getParams(), model.getParams(), err_msg=name)
+                np.testing.assert_array_equal(back.paramCovariance, calibration.paramCovariance, err_msg=name)
+                np.testing.assert_array_equal(back.imagePointCovariance, calibration.imagePointCovariance,
+                                              err_msg=name)
+                image_points = stacked_image_points(model, WORLD_POINTS)
+                np.testing.assert_array_equal(stacked_image_points(back.model, WORLD_POINTS), image_points,
+                                              err_msg=name)
+            self.assertEqual(sorted(os.listdir(directory)), ["rig.json", "rig.xml", "rig.yml"])
+            with self.assertRaises(cv.error):
+                su.writeCalibration(os.path.join(directory, "no-such-dir", "rig.yml"), calibration)
 
     def test_unknownBuiltinModelRaises(self):
         with self.assertRaises(cv.error) as ctx:

@@ -8,3 +8,9 @@ foreach(_script ${_su_e2e})
             ${CMAKE_CURRENT_BINARY_DIR}/${_name}.work)
   set_tests_properties(${_name} PROPERTIES LABELS e2e TIMEOUT 600)
 endforeach()
+
+# Heap allocations per point on the hot paths: a binary of its own, with a counting global operator new.
+add_executable(test_hot_path_allocations allocations/test_hot_path_allocations.cpp)
+target_link_libraries(test_hot_path_allocations PRIVATE opencv_stereo_uncertainty GTest::gtest_main)
+target_compile_options(test_hot_path_allocations PRIVATE ${SU_WARNING_FLAGS})
+gtest_discover_tests(test_hot_path_allocations DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)

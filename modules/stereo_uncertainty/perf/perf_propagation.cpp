@@ -1,81 +1,106 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// Time per point of the three error estimation methods, for both built-in models, without and with
-// calibration error. Monte Carlo runs 10^5 samples per point on all cores (the others on one thread, which is
-// how propagateBatch uses them); items per second = points per second.
-#include <benchmark/benchmark.h>
+// Time per point of the three error estimation methods against OpenCV's cv::undistortPoints x 2 +
+// cv::triangulatePoints (DLT) in the same run (perf_dlt_reference.hpp: counter xDLT = our time per point /
+// the DLT's per point). Linearization and the UT run point by point on one thread (propagatePoint, which
+// triangulates the point too) through the DLT reference's 2*10^4 noisy points of the paper rig, without and
+// with calibration error (a dense diagonal Sigma_k on all 24 parameters: 1e-3 relative, 1e-3 absolute on the
+// zero ones); Monte Carlo runs 10^5 samples of one point (0, 0, 2000) mm, on 1 and 2 threads (wall time).
+// The second argument is the triangulation solver (0 fixed-size, 1 cv::LMSolver).
+#include "perf_dlt_reference.hpp"
 
-#include "opencv2/stereo_uncertainty.hpp"
-
-using namespace cv;
-using namespace cv::stereo_uncertainty;
+using namespace su_perf;
 
 namespace {
 
-struct Setup
+//! Sigma_k for the benchmarks: 1e-3 relative on every non-zero parameter, 1e-3 absolute on the zero ones.
+Mat denseParamCov(const ImageFormationModel& model)
 {
-    Ptr<ImageFormationModel> model;
-    Ptr<Triangulator> tri;
-    Mat p;
-    InputErrors errors;
-};
-
-//! model 0: paper-rig, point (0, 0, 2000), sigma_p = 1; model 1: paper-endoscope, (0, 0, 25), sigma_p = 0.3.
-Setup makeSetup(int which, bool calibrationError)
-{
-    Setup s;
-    s.model = builtinModel(which == 0 ? "paper-rig" : "paper-endoscope");
-    const Vec3d X = which == 0 ? Vec3d(0, 0, 2000) : Vec3d(0, 0, 25);
-    const double sigma = which == 0 ? 1.0 : 0.3;
-    s.p.create(1, 4, CV_64F);
-    for (int v = 0; v < 2; ++v)
-    {
-        Vec2d q;
-        CV_Assert(s.model->projectPoint(v, X, q) == STATUS_OK);
-        s.p.at<double>(2 * v) = q[0];
-        s.p.at<double>(2 * v + 1) = q[1];
-    }
-    s.errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(sigma * sigma));
-    if (calibrationError)
-    {
-        // 1e-3 relative on every non-zero parameter, 1e-3 absolute on the zero ones: a dense, generic Sigma_k.
-        Mat k;
-        s.model->getParams(k);
-        Mat sd(k.rows, 1, CV_64F);
-        for (int i = 0; i < k.rows; ++i)
-            sd.at<double>(i) = 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
-        s.errors.paramCov = Mat::diag(sd.mul(sd));
-    }
-    s.tri = Triangulator::create(s.model, s.errors.imagePointCov);
-    return s;
+    Mat k;
+    model.getParams(k);
+    Mat sd(k.rows, 1, CV_64F);
+    for (int i = 0; i < k.rows; ++i)
+        sd.at<double>(i) = 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
+    return Mat::diag(sd.mul(sd));
 }
 
-void runMethod(benchmark::State& state, const Ptr<ErrorPropagator>& prop, int threads)
+InputErrors rigErrors(bool calibrationError)
 {
-    const Setup s = makeSetup((int)state.range(0), state.range(1) != 0);
-    setNumThreads(threads);
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(1.0));
+    if (calibrationError)
+        errors.paramCov = denseParamCov(*rigReference().rig);
+    return errors;
+}
+
+Ptr<Triangulator> rigTriangulator(int solver)
+{
+    Triangulator::Params params;
+    params.solver = solver;
+    return Triangulator::create(rigReference().rig, Mat(1, 1, CV_64F, Scalar(1.0)), params);
+}
+
+//! range(0): calibration error (0/1), range(1): solver. One point per iteration, cycling; one thread.
+void runPointByPoint(benchmark::State& state, const Ptr<ErrorPropagator>& prop)
+{
+    const RigReference& ref = rigReference();
+    const InputErrors errors = rigErrors(state.range(0) != 0);
+    const Ptr<Triangulator> tri = rigTriangulator((int)state.range(1));
+    setNumThreads(1);
+    DltReference dlt;
+    int i = 0, failed = 0;
     for (auto _ : state)
     {
-        PointUncertainty u = prop->propagatePoint(s.tri, s.p, s.errors);
+        const PointUncertainty u = prop->propagatePoint(tri, ref.P.row(i), errors);
+        failed += u.status != STATUS_OK;
         benchmark::DoNotOptimize(u.covariance.val[0]);
+        i = i + 1 < ref.P.rows ? i + 1 : 0;
     }
-    state.SetItemsProcessed(state.iterations());
-    state.SetLabel(String(state.range(0) == 0 ? "paper-rig" : "paper-endoscope") +
-                   (state.range(1) ? " +calibration error" : ""));
+    dlt.report(state, state.iterations());
+    state.counters["failed"] = failed;
     setNumThreads(-1);
 }
 
-void BM_LinearizationPropagator_point(benchmark::State& state) { runMethod(state, LinearizationPropagator::create(), 1); }
-void BM_UnscentedPropagator_point(benchmark::State& state) { runMethod(state, UnscentedPropagator::create(), 1); }
+void BM_LinearizationPropagator_point(benchmark::State& state) { runPointByPoint(state, LinearizationPropagator::create()); }
+BENCHMARK(BM_LinearizationPropagator_point)->ArgNames({"calib", "solver"})->ArgsProduct({{0, 1}, {0, 1}});
+
+void BM_UnscentedPropagator_point(benchmark::State& state) { runPointByPoint(state, UnscentedPropagator::create()); }
+BENCHMARK(BM_UnscentedPropagator_point)->ArgNames({"calib", "solver"})->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+//! 10^5 samples of the point (0, 0, 2000) mm at sigma_p = 1 px; range(0): threads, range(1): solver. Wall time.
 void BM_MonteCarloPropagator_point100k(benchmark::State& state)
 {
-    runMethod(state, MonteCarloPropagator::create(), -1);  // all cores
+    const Ptr<PinholeRigModel>& rig = rigReference().rig;
+    Mat p(1, 4, CV_64F);
+    for (int v = 0; v < 2; ++v)
+    {
+        Vec2d q;
+        CV_Assert(rig->projectPoint(v, Vec3d(0, 0, 2000), q) == STATUS_OK);
+        p.at<double>(2 * v) = q[0];
+        p.at<double>(2 * v + 1) = q[1];
+    }
+    const InputErrors errors = rigErrors(false);
+    const Ptr<Triangulator> tri = rigTriangulator((int)state.range(1));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 100000;
+    const Ptr<MonteCarloPropagator> mc = MonteCarloPropagator::create(mp);
+    DltReference dlt(true);
+    setNumThreads((int)state.range(0));
+    int failed = 0;
+    for (auto _ : state)
+    {
+        const PointUncertainty u = mc->propagatePoint(tri, p, errors);
+        failed = u.monteCarlo.numFailed;
+        benchmark::DoNotOptimize(u.covariance.val[0]);
+    }
+    setNumThreads(-1);
+    dlt.report(state, state.iterations());
+    state.counters["failed"] = failed;
 }
-
-BENCHMARK(BM_LinearizationPropagator_point)->ArgsProduct({{0, 1}, {0, 1}});
-BENCHMARK(BM_UnscentedPropagator_point)->ArgsProduct({{0, 1}, {0, 1}});
-BENCHMARK(BM_MonteCarloPropagator_point100k)->ArgsProduct({{0, 1}, {0}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MonteCarloPropagator_point100k)->ArgNames({"threads", "solver"})->ArgsProduct({{1, 2}, {0, 1}})
+    ->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,118 +1,95 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// Triangulation throughput: our optimal triangulation (eq. 4, LM with analytic Jacobians) against OpenCV's
-// cv::undistortPoints + cv::triangulatePoints (linear DLT) on the same noisy pixels of the paper rig, and the
-// ray-distance cost (eq. 6). Items per second = points per second, on one thread (the per-point cost; batch
-// calls spread points over all cores).
-#include <benchmark/benchmark.h>
+// Triangulation throughput against OpenCV's cv::undistortPoints x 2 + cv::triangulatePoints (DLT) on the
+// same 2*10^4 noisy pixels of the paper rig in the same run (perf_dlt_reference.hpp: counter xDLT = our time
+// per point / the DLT's). Per point on one thread: the ML triangulation (eq. 4) and the ray-distance cost
+// (eq. 6) on the rig, and eq. (6) on the paper endoscope (its own 2*10^4 noisy points, sigma_p = 0.3 px), each
+// with the fixed-size solver (/0) and cv::LMSolver (/1). The batch call triangulate() on 1 and 2 threads (wall
+// time) shows the scaling of its cv::parallel_for_.
+#include "perf_dlt_reference.hpp"
 
-#include "opencv2/calib3d.hpp"
-#include "opencv2/stereo_uncertainty.hpp"
-
-using namespace cv;
-using namespace cv::stereo_uncertainty;
+using namespace su_perf;
 
 namespace {
 
-//! Noisy stacked pixels (u1, v1, u2, v2) of points spread over the paper rig's working volume; fixed seed.
-Mat noisyRigPixels(const ImageFormationModel& rig, int count)
+Ptr<Triangulator> triangulator(const Ptr<ImageFormationModel>& model, int cost, int solver, double sigma)
 {
-    RNG rng(42);
-    Mat P(count, 4, CV_64F);
-    for (int i = 0; i < count; ++i)
-    {
-        const double z = rng.uniform(1000.0, 3000.0);
-        const Vec3d X(100 + rng.uniform(-0.15, 0.15) * z, rng.uniform(-0.15, 0.15) * z, z);
-        for (int v = 0; v < 2; ++v)
-        {
-            Vec2d p;
-            CV_Assert(rig.projectPoint(v, X, p) == STATUS_OK);
-            P.at<double>(i, 2 * v) = p[0] + rng.gaussian(1.0);
-            P.at<double>(i, 2 * v + 1) = p[1] + rng.gaussian(1.0);
-        }
-    }
-    return P;
-}
-
-void BM_Triangulator_pinholeReprojection(benchmark::State& state)
-{
-    setNumThreads(1);
-    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
-    const Mat P = noisyRigPixels(*rig, 1000);
-    const Ptr<Triangulator> tri = Triangulator::create(rig);
-    int i = 0;
-    for (auto _ : state)
-    {
-        Vec3d x;
-        benchmark::DoNotOptimize(tri->triangulatePoint(P.ptr<double>(i), x));
-        benchmark::DoNotOptimize(x);
-        i = (i + 1) % P.rows;
-    }
-    state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(BM_Triangulator_pinholeReprojection);
-
-void BM_Triangulator_pinholeRayDistance(benchmark::State& state)
-{
-    setNumThreads(1);
-    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
-    const Mat P = noisyRigPixels(*rig, 1000);
     Triangulator::Params params;
-    params.cost = COST_RAY_DISTANCE;
-    const Ptr<Triangulator> tri = Triangulator::create(rig, noArray(), params);
-    int i = 0;
+    params.cost = cost;
+    params.solver = solver;
+    return Triangulator::create(model, Mat(1, 1, CV_64F, Scalar(sigma * sigma)), params);
+}
+
+//! One point per iteration, cycling through P.
+void runPointByPoint(benchmark::State& state, const Triangulator& tri, const Mat& P)
+{
+    setNumThreads(1);
+    DltReference dlt;
+    int i = 0, failed = 0;
     for (auto _ : state)
     {
         Vec3d x;
-        benchmark::DoNotOptimize(tri->triangulatePoint(P.ptr<double>(i), x));
-        i = (i + 1) % P.rows;
+        failed += tri.triangulatePoint(P.ptr<double>(i), x) != STATUS_OK;
+        benchmark::DoNotOptimize(x);
+        i = i + 1 < P.rows ? i + 1 : 0;
     }
-    state.SetItemsProcessed(state.iterations());
+    dlt.report(state, state.iterations());
+    state.counters["failed"] = failed;
+    state.SetLabel(tri.getParams().solver == SOLVER_FIXED_SIZE ? "fixed-size" : "cv::LMSolver");
+    setNumThreads(-1);
 }
-BENCHMARK(BM_Triangulator_pinholeRayDistance);
 
-//! Batch of N points through our batch API and through OpenCV's undistort + DLT, same pixels.
+void BM_Triangulator_reprojection(benchmark::State& state)
+{
+    const RigReference& ref = rigReference();
+    runPointByPoint(state, *triangulator(ref.rig, COST_REPROJECTION, (int)state.range(0), 1.0), ref.P);
+}
+BENCHMARK(BM_Triangulator_reprojection)->Arg(SOLVER_FIXED_SIZE)->Arg(SOLVER_LMSOLVER);
+
+void BM_Triangulator_rayDistance(benchmark::State& state)
+{
+    const RigReference& ref = rigReference();
+    runPointByPoint(state, *triangulator(ref.rig, COST_RAY_DISTANCE, (int)state.range(0), 1.0), ref.P);
+}
+BENCHMARK(BM_Triangulator_rayDistance)->Arg(SOLVER_FIXED_SIZE)->Arg(SOLVER_LMSOLVER);
+
+void BM_Triangulator_prismRayDistance(benchmark::State& state)
+{
+    static const Ptr<ImageFormationModel> endoscope = builtinModel("paper-endoscope");
+    static const Mat P = noisyImagePoints(*endoscope, Vec3d(-5, -5, 10), Vec3d(5, 5, 40), 0.3, kReferencePoints, 2019);
+    runPointByPoint(state, *triangulator(endoscope, COST_RAY_DISTANCE, (int)state.range(0), 0.3), P);
+}
+BENCHMARK(BM_Triangulator_prismRayDistance)->Arg(SOLVER_FIXED_SIZE)->Arg(SOLVER_LMSOLVER);
+
+//! triangulate() on all reference points per iteration, on range(0) threads; wall time.
 void BM_Triangulator_batch(benchmark::State& state)
 {
-    setNumThreads(1);
-    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
-    const Mat P = noisyRigPixels(*rig, (int)state.range(0));
-    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const RigReference& ref = rigReference();
+    const Ptr<Triangulator> tri = triangulator(ref.rig, COST_REPROJECTION, SOLVER_FIXED_SIZE, 1.0);
+    DltReference dlt(true);
+    setNumThreads((int)state.range(0));
     Mat X, S;
     for (auto _ : state)
     {
-        tri->triangulate(P, X, S);
+        tri->triangulate(ref.P, X, S);
         benchmark::DoNotOptimize(X.data);
     }
-    state.SetItemsProcessed(state.iterations() * P.rows);
+    setNumThreads(-1);
+    dlt.report(state, state.iterations() * ref.P.rows);
 }
-BENCHMARK(BM_Triangulator_batch)->Arg(1000);
+BENCHMARK(BM_Triangulator_batch)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+//! The reference itself, as a benchmark: xDLT close to 1 says the bracketing measures what the loop does.
 void BM_OpenCV_undistortPointsTriangulatePoints(benchmark::State& state)
 {
-    setNumThreads(1);
-    const Ptr<ImageFormationModel> model = builtinModel("paper-rig");
-    const Ptr<PinholeRigModel> rig = model.dynamicCast<PinholeRigModel>();
-    const Mat P = noisyRigPixels(*rig, (int)state.range(0));
-    Mat p1 = P.colRange(0, 2).clone().reshape(2), p2 = P.colRange(2, 4).clone().reshape(2);
-    Mat R, t;
-    rig->getPose(1, R, t);
-    Mat P1 = Mat::eye(3, 4, CV_64F), P2(3, 4, CV_64F);
-    R.copyTo(P2.colRange(0, 3));
-    t.copyTo(P2.col(3));
-    const Mat K1 = rig->cameraMatrix(0), D1 = rig->distCoeffs(0), K2 = rig->cameraMatrix(1), D2 = rig->distCoeffs(1);
-    Mat n1, n2, X4;
+    DltReference dlt;
+    std::vector<double> perPoint;
     for (auto _ : state)
-    {
-        undistortPoints(p1, n1, K1, D1);
-        undistortPoints(p2, n2, K2, D2);
-        cv::triangulatePoints(P1, P2, n1, n2, X4);
-        benchmark::DoNotOptimize(X4.data);
-    }
-    state.SetItemsProcessed(state.iterations() * P.rows);
+        timeDlt(1, false, perPoint);
+    dlt.report(state, state.iterations() * kReferencePoints);
 }
-BENCHMARK(BM_OpenCV_undistortPointsTriangulatePoints)->Arg(1000);
+BENCHMARK(BM_OpenCV_undistortPointsTriangulatePoints)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

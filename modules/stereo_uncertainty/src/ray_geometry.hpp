@@ -37,18 +37,55 @@ public:
         b_ += P * c;
     }
 
-    /** The point, or false when it is not determined (fewer than two rays not parallel): the smallest singular
-    value of A below 1e-12 of the largest. For two rays at angle theta it is about theta^2/2 (the largest ~2):
-    1e-12 means theta below 1.4e-6 rad. */
+    /** The point, or false when it is not determined (fewer than two rays not parallel): the smallest eigenvalue
+    of A below 1e-12 of the largest. For two rays at angle theta it is about theta^2/2 (the largest ~2): 1e-12
+    means theta below 1.4e-6 rad. */
     bool solve(Vec3d& x) const
     {
-        Matx31d w;
-        Matx33d U, Vt;
-        SVD::compute(A_, w, U, Vt);
-        if (!(w(2) > 1e-12 * w(0)))
+        double largest, smallest;
+        extremeEigenvalues(A_, largest, smallest);
+        if (!(smallest > 1e-12 * largest))
             return false;
         x = A_.solve(b_, DECOMP_CHOLESKY);
         return true;
+    }
+
+    /** Largest and smallest eigenvalue of a symmetric positive semi-definite 3x3 matrix without an iterative
+    decomposition (SVD::compute is most of the cost of a midpoint). The largest from the trigonometric solution
+    of the characteristic cubic (accurate where the two largest coincide, as for two rays, since cos is flat at
+    the root taken there); the smallest by Newton's method from 0 on det(A - l I) = -l^3 + tr l^2 - m2 l + det,
+    which is convex and decreasing on [0, l_min] and so converges monotonically from below, with the relative
+    precision of det (not the absolute 1e-16 tr of a decomposition) when l_min is tiny. */
+    static void extremeEigenvalues(const Matx33d& A, double& largest, double& smallest)
+    {
+        const double tr = trace(A);
+        const double m2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) + A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0) +
+                          A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+        const double det = determinant(A);
+        const double q = tr / 3;
+        const Matx33d B = A - q * Matx33d::eye();
+        const double p2 = B.dot(B);  // |A - q I|_F^2
+        if (!(p2 > 0))
+        {
+            largest = smallest = q;  // a multiple of the identity
+            return;
+        }
+        const double p = std::sqrt(p2 / 6);
+        const double halfDetB = 0.5 * determinant(B * (1.0 / p));
+        const double phi = std::acos(std::min(1.0, std::max(-1.0, halfDetB))) / 3;
+        largest = q + 2 * p * std::cos(phi);
+        double l = 0;
+        for (int it = 0; it < 6; ++it)
+        {
+            const double f = ((-l + tr) * l - m2) * l + det, df = (-3 * l + 2 * tr) * l - m2;
+            if (!(df < 0))
+                break;
+            const double next = l - f / df;
+            if (!(next > l))
+                break;
+            l = next;
+        }
+        smallest = l;
     }
 
 private:

@@ -3,12 +3,14 @@
 //
 // Optimal triangulation, the algorithm T of Gorevoy et al. 2018, eq. (3)-(7).
 //
-// The costs are the whitened residuals of triangulation_problem.hpp; the unknown is scaled,
-// x = x0 + scale * xi with scale = 1 + |x0|, so that the solver's step tolerance is relative to the distance
-// of the point.
+// The costs are the whitened residuals of triangulation_problem.hpp, minimized by the fixed-size solver of
+// triangulation_solver.hpp or by cv::LMSolver. For LMSolver the unknown is scaled, x = x0 + scale * xi with
+// scale = 1 + |x0|, so that its step tolerance is relative to the distance of the point, as the fixed-size
+// solver's is.
 #include "precomp.hpp"
 #include "array_utils.hpp"
 #include "triangulation_problem.hpp"
+#include "triangulation_solver.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -19,7 +21,8 @@ const double kDefaultStepTolerance = 1e-12;  // relative step (TermCriteria::EPS
 }  // namespace
 
 Triangulator::Params::Params()
-    : cost(COST_DEFAULT), criteria(TermCriteria::COUNT + TermCriteria::EPS, kDefaultMaxIterations, kDefaultStepTolerance)
+    : cost(COST_DEFAULT), criteria(TermCriteria::COUNT + TermCriteria::EPS, kDefaultMaxIterations, kDefaultStepTolerance),
+      solver(SOLVER_FIXED_SIZE)
 {
 }
 
@@ -49,6 +52,9 @@ public:
     void triangulate(InputArray imagePoints, OutputArray worldPoints, OutputArray status) const CV_OVERRIDE;
 
 private:
+    //! cv::LMSolver from x0 (SOLVER_LMSOLVER); x is its result, not yet checked.
+    int minimizeWithLMSolver(const detail::TriangulationProblem& problem, const Vec3d& x0, Vec3d& x) const;
+
     Ptr<ImageFormationModel> model_;
     int numViews_;
     int cost_;
@@ -96,6 +102,28 @@ private:
     double scale_;
 };
 
+int TriangulatorImpl::minimizeWithLMSolver(const detail::TriangulationProblem& problem, const Vec3d& x0, Vec3d& x) const
+{
+    const double scale = 1.0 + norm(x0);
+    Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
+    Mat param = Mat::zeros(3, 1, CV_64F);
+    const int iters = LMSolver::create(cb, maxIterations_, stepTolerance_)->run(param);
+    if (iters < 0 && iters != -maxIterations_)
+        return cost_ == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
+    // LMSolver also stops on a tiny damped step far from the optimum, or after maxIterations: the caller checks
+    // the Gauss-Newton step at the result. It stops too on a relative change of the cost below the tolerance,
+    // which the cost's rounding noise (~1e-12 relative) reaches up to ~1e-5 mm short of the optimum on the
+    // paper rig; one Gauss-Newton step from there, when it is as short as the caller accepts, closes that gap
+    // (the fixed-size solver ends at the optimum to ~1e-12 mm by itself).
+    x = cb->point(param);
+    detail::NormalEquations eq;
+    Vec3d step;
+    if (detail::normalEquations(problem, x, eq) && detail::solveCholesky3(eq.A, -eq.g, step) &&
+        norm(step, NORM_INF) <= detail::kAcceptStep * scale)
+        x += step;
+    return STATUS_OK;
+}
+
 int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess) const
 {
     for (int i = 0; i < 2 * numViews_; ++i)
@@ -114,38 +142,18 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
         x0 = *initialGuess;
     else if (problem.midpoint(x0) != STATUS_OK)
         return STATUS_PARALLEL_RAYS;
-    const double scale = 1.0 + norm(x0);
-
-    Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
-    Mat param = Mat::zeros(3, 1, CV_64F);
-    const int iters = LMSolver::create(cb, maxIterations_, stepTolerance_)->run(param);
-    if (iters < 0 && iters != -maxIterations_)
-        return cost_ == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
-    const Vec3d x = cb->point(param);
-
-    // Converged means the Gauss-Newton step at the result is negligible (LMSolver also stops on a tiny
-    // damped step far from the optimum, or after the maximum number of iterations).
-    const int n2 = 2 * numViews_;
-    AutoBuffer<double, 64> buf(4 * n2);
-    double *r = buf.data(), *J = r + n2;
-    if (!problem.residual(x, r, J))
-        return STATUS_NO_CONVERGENCE;
-    Matx33d JtJ = Matx33d::zeros();
-    Vec3d Jtr(0, 0, 0);
-    for (int a = 0; a < n2; ++a)
-        for (int b = 0; b < 3; ++b)
-        {
-            Jtr[b] += J[3 * a + b] * r[a];
-            for (int c = 0; c < 3; ++c)
-                JtJ(b, c) += J[3 * a + b] * J[3 * a + c];
-        }
-    Vec3d step;
-    if (!solve(JtJ, Jtr, step, DECOMP_CHOLESKY))
-        return STATUS_PARALLEL_RAYS;
-    if (!(norm(step, NORM_INF) <= 1e-8 * scale))  // relative to 1 + |x0|
-        return STATUS_NO_CONVERGENCE;
-    if (!problem.inFrontOfAllViews(x))
-        return STATUS_BEHIND_VIEW;
+    Vec3d x;
+    detail::NormalEquations eq;
+    int solved;
+    if (params_.solver == SOLVER_FIXED_SIZE)
+        solved = detail::minimizeTriangulationCost(problem, x0, maxIterations_, stepTolerance_, x, eq);
+    else if ((solved = minimizeWithLMSolver(problem, x0, x)) == STATUS_OK && !detail::normalEquations(problem, x, eq))
+        solved = STATUS_NO_CONVERGENCE;
+    if (solved != STATUS_OK)
+        return solved;
+    const int accepted = detail::acceptOptimum(problem, x0, x, eq);
+    if (accepted != STATUS_OK)
+        return accepted;
     worldPoint = x;
     return STATUS_OK;
 }
@@ -196,6 +204,9 @@ Ptr<Triangulator> Triangulator::create(const Ptr<ImageFormationModel>& model, In
         CV_Error(Error::StsOutOfRange, format("params.criteria.maxCount must be >= 1, got %d", tc.maxCount));
     if ((tc.type & TermCriteria::EPS) && !(tc.epsilon > 0 && std::isfinite(tc.epsilon)))
         CV_Error(Error::StsOutOfRange, format("params.criteria.epsilon must be positive and finite, got %g", tc.epsilon));
+    if (params.solver != SOLVER_FIXED_SIZE && params.solver != SOLVER_LMSOLVER)
+        CV_Error(Error::StsOutOfRange, format("params.solver must be SOLVER_FIXED_SIZE or SOLVER_LMSOLVER, got %d",
+                                              params.solver));
     const Mat cov = detail::expandImagePointCov(imagePointCov, model->numViews(), "imagePointCov");
     return makePtr<TriangulatorImpl>(model, cov, params);
 }

@@ -15,8 +15,13 @@ int TriangulationProblem::init(const ImageFormationModel& model, int cost, const
     cost_ = cost;
     whiten_ = whiten;
     p_ = p;
+    diagonalWhitener_ = true;  // W is lower triangular: diagonal when its strict lower part is zero
+    for (int a = 1; a < whiten.rows && diagonalWhitener_; ++a)
+        for (int b = 0; b < a && diagonalWhitener_; ++b)
+            diagonalWhitener_ = whiten.at<double>(a, b) == 0;
     const int n = model.numViews(), np = model.numParams();
-    rays_.resize(n);
+    rays_.allocate(n);
+    numViews_ = n;
     const bool needJacobian = cost == COST_RAY_DISTANCE;
     for (int i = 0; i < n; ++i)
     {
@@ -43,14 +48,14 @@ int TriangulationProblem::init(const ImageFormationModel& model, int cost, const
 int TriangulationProblem::midpoint(Vec3d& x) const
 {
     ClosestPointToRays closest;
-    for (const ViewRay& r : rays_)
-        closest.add(r.c, r.v);
+    for (int i = 0; i < numViews_; ++i)
+        closest.add(rays_[i].c, rays_[i].v);
     return closest.solve(x) ? STATUS_OK : STATUS_PARALLEL_RAYS;
 }
 
 bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const
 {
-    const int n2 = 2 * (int)rays_.size();
+    const int n2 = 2 * numViews_;
     r.create(n2, 1, CV_64F);
     if (Rx)
         Rx->create(n2, 3, CV_64F);
@@ -59,7 +64,7 @@ bool TriangulationProblem::residual(const Vec3d& x, Mat& r, Mat* Rx) const
 
 bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
 {
-    const int n = (int)rays_.size(), n2 = 2 * n;
+    const int n = numViews_, n2 = 2 * n;
     // Unwhitened residual e and de/dx, then r = W e with W lower triangular.
     AutoBuffer<double, 64> buf(n2 * 4);
     double* e = buf.data();
@@ -96,6 +101,19 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
                 for (int b = 0; b < 3; ++b)
                     Je[3 * (2 * i + a) + b] = dy(a, b);
     }
+    if (diagonalWhitener_)
+    {
+        const double* w = whiten_.ptr<double>();
+        for (int a = 0; a < n2; ++a)
+        {
+            const double wa = w[a * (n2 + 1)];
+            r[a] = wa * e[a];
+            if (Rx)
+                for (int b = 0; b < 3; ++b)
+                    Rx[3 * a + b] = wa * Je[3 * a + b];
+        }
+        return true;
+    }
     for (int a = 0; a < n2; ++a)
     {
         const double* w = whiten_.ptr<double>(a);
@@ -123,7 +141,7 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
 
 bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) const
 {
-    const int n = (int)rays_.size(), np = model_->numParams();
+    const int n = numViews_, np = model_->numParams();
     Mat Ek;
     if (Rk)
         Ek = Mat::zeros(2 * n, np, CV_64F);
@@ -174,8 +192,8 @@ bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) cons
 
 bool TriangulationProblem::inFrontOfAllViews(const Vec3d& x) const
 {
-    for (const ViewRay& ray : rays_)
-        if (!(ray.v.dot(x - ray.c) > 0))
+    for (int i = 0; i < numViews_; ++i)
+        if (!(rays_[i].v.dot(x - rays_[i].c) > 0))
             return false;
     return true;
 }

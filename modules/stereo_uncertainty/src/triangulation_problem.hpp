@@ -33,6 +33,16 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
+/** x = A^-1 b for a symmetric positive definite 3x3 A by cv::Cholesky (cv::solve's DECOMP_CHOLESKY kernel,
+as Matx::solve calls it, but telling failure: a pivot below DBL_EPSILON) on copies in fixed-size types. */
+inline bool solveCholesky3(Matx33d A, Vec3d b, Vec3d& x)
+{
+    if (!Cholesky(A.val, 3 * sizeof(double), 3, b.val, sizeof(double), 1))
+        return false;
+    x = b;
+    return true;
+}
+
 //! One view's ray for one observation, with what the ray-distance cost needs.
 struct ViewRay
 {
@@ -67,15 +77,17 @@ public:
     //! Whether x lies beyond the start of every ray (in front of every view).
     bool inFrontOfAllViews(const Vec3d& x) const;
 
-    int numViews() const { return (int)rays_.size(); }
+    int numViews() const { return numViews_; }
     int cost() const { return cost_; }
 
 private:
     const ImageFormationModel* model_ = nullptr;
     int cost_ = COST_REPROJECTION;
     Mat whiten_;
+    bool diagonalWhitener_ = false;  // W diagonal (independent image coordinates): r = diag(W) e
     const double* p_ = nullptr;
-    std::vector<ViewRay> rays_;
+    int numViews_ = 0;
+    AutoBuffer<ViewRay, 4> rays_;  // on the stack for up to 4 views: no allocation per point
 };
 
 }  // namespace detail

@@ -28,10 +28,26 @@ enum TriangulationCost
     COST_RAY_DISTANCE = 1
 };
 
+//! The minimizer of the triangulation cost (Triangulator::Params::solver). Both find the same optimum.
+enum TriangulationSolver
+{
+    /** Levenberg-Marquardt on the 3x3 normal equations in fixed-size types (Matx, cv::solve with
+    DECOMP_CHOLESKY, stack buffers: no heap allocation per point for up to 8 views), Marquardt's diagonal
+    damping with the gain-ratio update of the damping factor. A trial step where the cost is undefined (the
+    trial point behind a view, or not projectable) or not lower is rejected and the damping raised, so an
+    overshoot does not fail the point. The default. */
+    SOLVER_FIXED_SIZE = 0,
+    /** cv::LMSolver (the reference). A trial step where the cost is undefined stops it: the point then fails
+    with STATUS_BEHIND_VIEW (reprojection cost) or STATUS_NO_CONVERGENCE (ray-distance cost). */
+    SOLVER_LMSOLVER = 1
+};
+
 /** @brief Optimal triangulation of one world point from its image points in all views of a model.
 
-Minimizes the chosen #TriangulationCost with Levenberg-Marquardt (cv::LMSolver) and analytic Jacobians,
-started from the midpoint of the views' rays (least-squares closest point to all rays).
+Minimizes the chosen #TriangulationCost with Levenberg-Marquardt (#TriangulationSolver: a fixed-size
+solver by default, or cv::LMSolver) and analytic Jacobians, started from the midpoint of the views' rays
+(least-squares closest point to all rays). Either way a result is STATUS_OK only where the Gauss-Newton step
+at it is below 1e-8 (1 + |x0|) mm and it lies in front of every view.
 
 **Image-point covariance** Sigma_p refers to the stacked image points (u0, v0, u1, v1, ...) of one world
 point, px^2. It may be given as empty (identity: sigma_p = 1 px), 1x1 (sigma_p^2 times the identity),
@@ -50,12 +66,14 @@ public:
         CV_WRAP Params();
         //! A #TriangulationCost. Default COST_DEFAULT.
         CV_PROP_RW int cost;
-        /** Termination of Levenberg-Marquardt (cv::LMSolver), as in calib3d: criteria.maxCount is the maximum
-        number of iterations (TermCriteria::COUNT), criteria.epsilon the step below which it stops
+        /** Termination of Levenberg-Marquardt (either #TriangulationSolver), as in calib3d: criteria.maxCount is the maximum
+        number of iterations (TermCriteria::COUNT; trial steps, accepted or not, for SOLVER_FIXED_SIZE), criteria.epsilon the step below which it stops
         (TermCriteria::EPS), relative to 1 + |x| (mm). A part whose flag is not set takes its default. Default
         TermCriteria(COUNT + EPS, 100, 1e-12), so that noise-free points come back to about 1e-10 of their
         distance. */
         CV_PROP_RW TermCriteria criteria;
+        //! A #TriangulationSolver. Default SOLVER_FIXED_SIZE.
+        CV_PROP_RW int solver;
     };
 
     /** @brief Creates a triangulator for a model.
@@ -64,7 +82,8 @@ public:
     @param params cost and convergence settings.
     @throws cv::Exception naming the argument for a null model, fewer than 2 views, a covariance of the
     wrong size, not symmetric positive definite, or not finite, and naming params.criteria when neither
-    TermCriteria::COUNT nor TermCriteria::EPS is set, maxCount < 1 or epsilon is not positive and finite.
+    TermCriteria::COUNT nor TermCriteria::EPS is set, maxCount < 1 or epsilon is not positive and finite, and
+    params.solver when it is not a #TriangulationSolver.
      */
     CV_WRAP static Ptr<Triangulator> create(const Ptr<ImageFormationModel>& model,
                                             InputArray imagePointCov = noArray(),

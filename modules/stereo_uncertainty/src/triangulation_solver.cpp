@@ -1,0 +1,125 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#include "precomp.hpp"
+#include "triangulation_solver.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
+{
+    const int n2 = 2 * problem.numViews();
+    AutoBuffer<double, 4 * 2 * kFixedSolverStackViews> buf(4 * n2);
+    double *r = buf.data(), *J = r + n2;
+    if (!problem.residual(x, r, J))
+        return false;
+    double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, g0 = 0, g1 = 0, g2 = 0, c = 0;
+    for (int a = 0; a < n2; ++a)
+    {
+        const double j0 = J[3 * a], j1 = J[3 * a + 1], j2 = J[3 * a + 2], ra = r[a];
+        a00 += j0 * j0; a01 += j0 * j1; a02 += j0 * j2;
+        a11 += j1 * j1; a12 += j1 * j2; a22 += j2 * j2;
+        g0 += j0 * ra; g1 += j1 * ra; g2 += j2 * ra;
+        c += ra * ra;
+    }
+    eq.A = Matx33d(a00, a01, a02, a01, a11, a12, a02, a12, a22);
+    eq.g = Vec3d(g0, g1, g2);
+    eq.cost = c;
+    return std::isfinite(c);
+}
+
+/** Rounding noise of the cost |r|^2 (whitened residuals r, n2 of them): each residual carries an absolute
+rounding error of about kResidualRounding (eps |pixel| / sigma_p = 1.1e-16 * 1e4 px / 0.01 px ~ 1e-10 at the
+worst), so the difference of two costs is uncertain by 2 sum|r_a| delta + n2 delta^2, at most
+2 sqrt(n2 cost) delta + n2 delta^2. */
+static double costRoundingNoise(double cost, int n2)
+{
+    const double kResidualRounding = 1e-10;
+    return 2 * std::sqrt(n2 * cost) * kResidualRounding + n2 * kResidualRounding * kResidualRounding;
+}
+
+int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, int maxIterations,
+                              double tolerance, Vec3d& x, NormalEquations& eq)
+{
+    x = x0;
+    if (!normalEquations(problem, x, eq))
+        return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;
+    const double scale = 1.0 + norm(x0), stepTolerance = tolerance * scale;
+    const double kShortStep = 1e-6;  // of 1 + |x0|: 2 um at 2 m
+    // Damping at which a step is Gauss-Newton's to 1e-5 relative: only such steps extrapolate the contraction.
+    const double kGaussNewtonMu = 1e-5;
+    const double kExtrapolatedShare = 0.01;
+    double mu = 1e-6, nu = 2, lastStep = std::numeric_limits<double>::infinity();
+    NormalEquations trial;
+    for (int it = 0; it < maxIterations; ++it)
+    {
+        // Marquardt's scaling: (A + mu diag(A)) h = -g. diag(A) > 0 unless a coordinate does not enter the
+        // cost at all; its floor keeps the damped matrix definite then.
+        const double dmax = std::max(eq.A(0, 0), std::max(eq.A(1, 1), eq.A(2, 2)));
+        Matx33d damped = eq.A;
+        for (int a = 0; a < 3; ++a)
+            damped(a, a) += mu * std::max(eq.A(a, a), 1e-12 * dmax);
+        Vec3d h;
+        if (!solveCholesky3(damped, -eq.g, h))
+        {
+            mu *= nu;
+            nu *= 2;
+            continue;
+        }
+        // Converged when this step, or the one after it as extrapolated from the contraction of the last two
+        // (|h|^2 / |h_prev|: the ratio |h| / |h_prev| kept; Gauss-Newton converges linearly at a non-zero
+        // residual and faster at zero), is below the tolerance; the extrapolation only below a share of it, so
+        // that an underestimated contraction still leaves x within the tolerance of the optimum. The step itself is still taken, not evaluated: it is about as long as
+        // the distance to the optimum that is left, and the caller's acceptance bounds it (kAcceptStep).
+        const double hn = norm(h, NORM_INF);
+        if (hn <= stepTolerance ||
+            (hn <= kAcceptStep * scale && hn * (hn / lastStep) <= kExtrapolatedShare * stepTolerance &&
+             mu <= kGaussNewtonMu))
+        {
+            x += h;
+            break;
+        }
+        const Vec3d xn = x + h;
+        // Predicted decrease of |r|^2 by the linear model: -(2 g^T h + h^T A h) (positive for h != 0).
+        const double predicted = -(2 * eq.g.dot(h) + h.dot(eq.A * h));
+        const bool defined = normalEquations(problem, xn, trial);
+        const double rho = defined && predicted > 0 ? (eq.cost - trial.cost) / predicted : -1;
+        // Near the optimum the decrease of the cost falls below its rounding noise and rho is noise: there a
+        // short step (kShortStep of the distance, where the quadratic model is exact to far below the noise) is
+        // taken when the cost does not rise by more than that noise.
+        const bool withinNoise = defined && hn <= kShortStep * scale &&
+                                 trial.cost <= eq.cost + costRoundingNoise(eq.cost, 2 * problem.numViews());
+        if (rho > 0 || withinNoise)
+        {
+            x = xn;
+            eq = trial;
+            const double t = 2 * rho - 1;
+            mu *= rho > 0 ? std::max(1.0 / 3, 1 - t * t * t) : 1.0 / 3;  // rho is noise when only withinNoise
+            nu = 2;
+            lastStep = hn;
+        }
+        else
+        {
+            mu *= nu;
+            nu *= 2;
+        }
+    }
+    return STATUS_OK;
+}
+
+int acceptOptimum(const TriangulationProblem& problem, const Vec3d& x0, const Vec3d& x, const NormalEquations& eq)
+{
+    Vec3d step;
+    if (!solveCholesky3(eq.A, eq.g, step))
+        return STATUS_PARALLEL_RAYS;
+    if (!(norm(step, NORM_INF) <= kAcceptStep * (1.0 + norm(x0))))
+        return STATUS_NO_CONVERGENCE;
+    if (!problem.inFrontOfAllViews(x))
+        return STATUS_BEHIND_VIEW;
+    return STATUS_OK;
+}
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv

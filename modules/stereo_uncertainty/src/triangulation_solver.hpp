@@ -1,0 +1,57 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// The fixed-size inner solver of the triangulation costs (eq. 4 and eq. 6 of Gorevoy et al. 2018):
+// Levenberg-Marquardt on the whitened residual r(x) of a TriangulationProblem, whose unknown is one world
+// point, so that the normal equations are 3x3 (Matx33d, solved by cv::solve's DECOMP_CHOLESKY kernel) and the residual and
+// its Jacobian (2N and 2N x 3 values) live in stack buffers: no heap allocation per point for up to
+// kFixedSolverStackViews views (the problem itself keeps 4 views on the stack).
+//
+// The damping follows Madsen, Nielsen & Tingleff, "Methods for non-linear least squares problems" (2004),
+// section 3.2, with Marquardt's scaling (A + mu diag(A)) h = -g: a trial step is accepted only where the cost
+// is defined and lower (gain ratio rho > 0), then mu *= max(1/3, 1 - (2 rho - 1)^3); a trial step where the
+// cost is undefined (e.g. an overshoot behind a view) or not lower is rejected and mu *= nu, nu *= 2. The
+// start is the midpoint of the rays, close to the optimum, so mu starts small (1e-6: nearly Gauss-Newton).
+#ifndef OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
+#define OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
+
+#include "triangulation_problem.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+namespace detail {
+
+//! Views whose residual and Jacobian the solver keeps on the stack (more views use the heap).
+const int kFixedSolverStackViews = 8;
+
+//! The longest Gauss-Newton step, relative to 1 + |x0|, at an accepted optimum (acceptOptimum()).
+const double kAcceptStep = 1e-8;
+
+//! The 3x3 normal equations of |r|^2 at a point: A = Rx^T Rx, g = Rx^T r, and cost = |r|^2.
+struct NormalEquations
+{
+    Matx33d A;
+    Vec3d g;
+    double cost = 0;
+};
+
+//! The normal equations at x; false where the cost is undefined there (see TriangulationProblem::residual).
+bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq);
+
+/** Minimizes |r(x)|^2 from x0 (see the file comment). Stops when the step, or the next one extrapolated from
+the contraction of the last two, is at most tolerance (1 + |x0|) (mm), or after maxIterations trial steps (accepted or not). On success x is the last accepted point (plus
+the final step below the tolerance) and eq the normal equations at the last accepted point. Returns STATUS_OK, or, when the cost is undefined at x0 itself,
+STATUS_BEHIND_VIEW (reprojection cost) or STATUS_NO_CONVERGENCE (ray-distance cost). */
+int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, int maxIterations,
+                              double tolerance, Vec3d& x, NormalEquations& eq);
+
+/** The acceptance test of an optimum x with normal equations eq at it, for either solver: the Gauss-Newton
+step A^-1 g at the last evaluated point is at most kAcceptStep (1 + |x0|) mm and x lies in front of every view. Returns STATUS_OK,
+STATUS_PARALLEL_RAYS (A not positive definite), STATUS_NO_CONVERGENCE or STATUS_BEHIND_VIEW. */
+int acceptOptimum(const TriangulationProblem& problem, const Vec3d& x0, const Vec3d& x, const NormalEquations& eq);
+
+}  // namespace detail
+}  // namespace stereo_uncertainty
+}  // namespace cv
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP

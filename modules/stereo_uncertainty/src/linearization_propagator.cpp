@@ -6,6 +6,7 @@
 // propagation of the image and calibration errors through T and through the function g of the points.
 #include "precomp.hpp"
 #include "array_utils.hpp"
+#include "in_place_params.hpp"
 #include "point_set_problem.hpp"
 #include "triangulation_problem.hpp"
 
@@ -102,6 +103,14 @@ int linearize(const detail::PointSetProblem& prob, Mat& A, Mat& B)
                 Phik = Mat::zeros(3, np, CV_64F);
                 Mat k0;
                 model.getParams(k0);
+                // The perturbed models: one copy updated in place (the module's models), else withParams().
+                const detail::InPlaceParams* inPlace = dynamic_cast<const detail::InPlaceParams*>(&model);
+                Ptr<ImageFormationModel> work = inPlace ? inPlace->copyForUpdates() : Ptr<ImageFormationModel>();
+                const auto modelAt = [&](const Mat& k) -> Ptr<ImageFormationModel> {
+                    if (work && dynamic_cast<detail::InPlaceParams&>(*work).assignParams(k.ptr<double>()))
+                        return work;
+                    return model.withParams(k);  // throws for an invalid model, as before
+                };
                 for (int i = 0; i < np; ++i)
                 {
                     if (covK.at<double>(i, i) == 0 && biasK.at<double>(i) == 0)
@@ -111,8 +120,7 @@ int linearize(const detail::PointSetProblem& prob, Mat& A, Mat& B)
                     kp.at<double>(i) += hk;
                     km.at<double>(i) -= hk;
                     Vec3d gp, gm;
-                    if (!costGradient(*model.withParams(kp), cost, W, pj, x, gp) ||
-                        !costGradient(*model.withParams(km), cost, W, pj, x, gm))
+                    if (!costGradient(*modelAt(kp), cost, W, pj, x, gp) || !costGradient(*modelAt(km), cost, W, pj, x, gm))
                         return STATUS_NO_CONVERGENCE;
                     for (int b = 0; b < 3; ++b)
                         Phik.at<double>(b, i) = (gp[b] - gm[b]) / (2 * hk);

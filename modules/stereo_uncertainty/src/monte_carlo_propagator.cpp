@@ -78,6 +78,7 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
     const Mat& Lk = prob_.sqrtCovKActive();
     parallel_for_(Range(firstBlock, lastBlock + 1), [&](const Range& r) {
         Mat xp(Lp.rows, 1, CV_64F), xk(Lk.rows, 1, CV_64F), p, k;
+        PointSetProblem::CalibrationSample calibration(prob_);
         AutoBuffer<double, 48> y(d);
         for (int b = r.start; b < r.end; ++b)
         {
@@ -97,7 +98,7 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
                 lowerTriangularAffine(prob_.meanP(), Lp, xp, p);
                 if (xk.rows > 0)
                     lowerTriangularAffine(prob_.meanKActive(), Lk, xk, k);
-                ok[s - first] = prob_.evaluate(p, k, y.data()) == STATUS_OK &&
+                ok[s - first] = prob_.evaluate(p, k, y.data(), calibration) == STATUS_OK &&
                                 g.value(y.data(), Y.ptr<double>(s - first)) == STATUS_OK;
             }
         }
@@ -176,6 +177,11 @@ private:
 };
 
 }  // namespace
+
+int detail::monteCarloRowSeed(int seed, int row)
+{
+    return row == 0 ? seed : (int)(mixSeed((uint64)(int64)seed, (uint64)row + 0x5D588B656C078965ULL) >> 33);
+}
 
 Ptr<MonteCarloPropagator> MonteCarloPropagator::create(const MonteCarloPropagator::Params& params)
 {

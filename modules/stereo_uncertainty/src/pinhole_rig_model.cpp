@@ -9,6 +9,7 @@
 // once per view at construction: projectPoint() and backprojectPoint() work on fixed-size types only.
 #include "precomp.hpp"
 #include "array_utils.hpp"
+#include "in_place_params.hpp"
 #include "persistence.hpp"
 
 namespace cv {
@@ -454,7 +455,7 @@ ViewParams readView(const FileNode& v, const String& name)
 
 // ---- the model -----------------------------------------------------------------------------------------------
 
-class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel
+class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel, public detail::InPlaceParams
 {
 public:
     PinholeRigModel_Impl() {}
@@ -521,33 +522,36 @@ public:
         if ((int)k.total() != numParams_)
             CV_Error(Error::StsBadArg, format("params must have numParams() = %d entries, got %d", numParams_,
                                               (int)k.total()));
-        // The names are built only for an error message: withParams() runs once per Monte Carlo sample.
-        const auto name = [&](int i) { return paramNames()[i]; };
+        Ptr<PinholeRigModel_Impl> m = makePtr<PinholeRigModel_Impl>(*this);
+        if (!m->assignParams(k.ptr<double>()))
+            throwInvalidParams(k.ptr<double>());
+        return m;
+    }
+
+    Ptr<ImageFormationModel> copyForUpdates() const CV_OVERRIDE { return makePtr<PinholeRigModel_Impl>(*this); }
+
+    bool assignParams(const double* k) CV_OVERRIDE
+    {
         for (int i = 0; i < numParams_; ++i)
-            if (!std::isfinite(k.at<double>(i)))
-                CV_Error(Error::StsBadArg, format("params[%d] (%s) must be finite, got %g", i, name(i).c_str(),
-                                                  k.at<double>(i)));
-        std::vector<ViewParams> out(views_.size());
-        for (size_t v = 0; v < views_.size(); ++v)
+            if (!std::isfinite(k[i]))
+                return false;
+        for (View& V : views_)
         {
-            const int o = views_[v].offset;
-            const double* a = k.ptr<double>() + o;
-            ViewParams& p = out[v];
-            p = views_[v].p;
-            for (int j = 0; j < 2; ++j)
-                if (!(a[j] > 0))
-                    CV_Error(Error::StsBadArg, format("params[%d] (%s) must be positive, got %g", o + j,
-                                                      name(o + j).c_str(), a[j]));
+            const double* a = k + V.offset;
+            ViewParams p = V.p;
+            if (!(a[0] > 0) || !(a[1] > 0))
+                return false;
             p.fx = a[0]; p.fy = a[1]; p.cx = a[2]; p.cy = a[3]; p.skew = a[4];
             for (int j = 0; j < p.numDist; ++j) p.k[j] = a[5 + j];
             if (p.numDist == 14)
                 for (int j = 12; j < 14; ++j)
                     if (!(std::abs(p.k[j]) < CV_PI / 2))
-                        checkTilt(p.k[j], format("params[%d] (%s)", o + 5 + j, name(o + 5 + j).c_str()));
+                        return false;
             p.rvec = Vec3d(a[5 + p.numDist], a[6 + p.numDist], a[7 + p.numDist]);
             p.t = Vec3d(a[8 + p.numDist], a[9 + p.numDist], a[10 + p.numDist]);
+            V = makeView(p, V.offset);
         }
-        return makePtr<PinholeRigModel_Impl>(out);
+        return true;
     }
 
     Mat cameraMatrix(int view) const CV_OVERRIDE
@@ -846,6 +850,27 @@ private:
         if ((unsigned)view >= views_.size())
             CV_Error(Error::StsOutOfRange, format("view must be in [0, %d), got %d", (int)views_.size(), view));
         return views_[view];
+    }
+
+    //! The error of withParams(k) for parameters that assignParams() rejects, naming the first bad entry.
+    CV_NORETURN void throwInvalidParams(const double* k) const
+    {
+        const std::vector<String> names = paramNames();
+        for (int i = 0; i < numParams_; ++i)
+            if (!std::isfinite(k[i]))
+                CV_Error(Error::StsBadArg, format("params[%d] (%s) must be finite, got %g", i, names[i].c_str(), k[i]));
+        for (const View& V : views_)
+        {
+            const int o = V.offset;
+            for (int j = 0; j < 2; ++j)
+                if (!(k[o + j] > 0))
+                    CV_Error(Error::StsBadArg, format("params[%d] (%s) must be positive, got %g", o + j,
+                                                      names[o + j].c_str(), k[o + j]));
+            if (V.p.numDist == 14)
+                for (int j = 12; j < 14; ++j)
+                    checkTilt(k[o + 5 + j], format("params[%d] (%s)", o + 5 + j, names[o + 5 + j].c_str()));
+        }
+        CV_Error(Error::StsInternal, "params rejected without a reason");
     }
 
     void setViews(const std::vector<ViewParams>& params)

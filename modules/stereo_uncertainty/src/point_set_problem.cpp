@@ -2,7 +2,9 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 #include "precomp.hpp"
 #include "array_utils.hpp"
+#include "in_place_params.hpp"
 #include "point_set_problem.hpp"
+#include "triangulation_solver.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -106,9 +108,10 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
     }
     sqrtCovK_ = mk > 0 ? squareRoot(covKActive) : Mat(0, 0, CV_64F);
 
-    triMean_ = countNonZero(biasK_ != 0) > 0
-                   ? Triangulator::create(model_->withParams(kMean_), tri_->getImagePointCov(), tri_->getParams())
-                   : tri_;
+    cost_ = tri_->getCost();
+    whiten_ = whitener(tri_->getImagePointCov());
+    triSettings_ = solverSettings(tri_->getParams());
+    meanModel_ = countNonZero(biasK_ != 0) > 0 ? model_->withParams(kMean_) : model_;
 
     // The nominal estimate T(p-bar, k-bar): the linearization point and the start of every other solve.
     nominal_.create(M_, 3, CV_64F);
@@ -123,28 +126,40 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
 
 // ---- the algorithm T as a black box -------------------------------------------------------------------
 
-int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y) const
+PointSetProblem::CalibrationSample::CalibrationSample(const PointSetProblem& problem)
+    : prob_(problem), k_(problem.kMean_.ptr<double>(), problem.kMean_.ptr<double>() + problem.np_)
 {
-    Ptr<Triangulator> tri = triMean_;
-    if (!active_.empty())
+    if (const InPlaceParams* m = dynamic_cast<const InPlaceParams*>(problem.model_.get()))
+        model_ = m->copyForUpdates();
+}
+
+const ImageFormationModel* PointSetProblem::CalibrationSample::at(const Mat& kActive)
+{
+    for (size_t a = 0; a < prob_.active_.size(); ++a)
+        k_[prob_.active_[a]] = kActive.at<double>((int)a);
+    if (InPlaceParams* m = dynamic_cast<InPlaceParams*>(model_.get()))
+        return m->assignParams(k_.data()) ? model_.get() : 0;
+    try
     {
-        Mat k = kMean_.clone();
-        for (size_t a = 0; a < active_.size(); ++a)
-            k.at<double>(active_[a]) = kActive.at<double>((int)a);
-        try
-        {
-            tri = Triangulator::create(model_->withParams(k), tri_->getImagePointCov(), tri_->getParams());
-        }
-        catch (const cv::Exception&)
-        {
-            return STATUS_INVALID_INPUT;  // a drawn calibration that is not a valid model (e.g. a negative focal length)
-        }
+        model_ = prob_.model_->withParams(Mat(k_));
     }
+    catch (const cv::Exception&)
+    {
+        return 0;  // a drawn calibration that is not a valid model (e.g. a negative focal length)
+    }
+    return model_.get();
+}
+
+int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y, CalibrationSample& sample) const
+{
+    const ImageFormationModel* model = meanModel_.get();
+    if (!active_.empty() && !(model = sample.at(kActive)))
+        return STATUS_INVALID_INPUT;
     for (int j = 0; j < M_; ++j)
     {
         const Vec3d x0(nominal_.at<double>(j, 0), nominal_.at<double>(j, 1), nominal_.at<double>(j, 2));
         Vec3d x;
-        const int st = tri->triangulatePoint(p.ptr<double>() + 2 * N_ * j, x, &x0);
+        const int st = triangulatePointWith(*model, cost_, whiten_, triSettings_, p.ptr<double>() + 2 * N_ * j, x, &x0);
         if (st != STATUS_OK)
             return st;
         y[3 * j] = x[0];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "triangulation_solver.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -71,10 +72,13 @@ public:
     const Mat& sqrtCovKActive() const { return sqrtCovK_; }  //!< square root of the active block of Sigma_k
     const Mat& nominal() const { return nominal_; }      //!< M x 3, T(p-bar, k-bar) (when status() is STATUS_OK)
 
+    class CalibrationSample;
+
     /** The algorithm T on stacked image points p (2NM x 1) with the active calibration entries kActive
-    (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. Returns a #Status
-    (an invalid drawn calibration gives STATUS_INVALID_INPUT). */
-    int evaluate(const Mat& p, const Mat& kActive, double* y) const;
+    (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. `sample` is the
+    calling thread's model for drawn calibrations (unused without calibration error). Returns a #Status (an
+    invalid drawn calibration gives STATUS_INVALID_INPUT). */
+    int evaluate(const Mat& p, const Mat& kActive, double* y, CalibrationSample& sample) const;
 
 private:
     Ptr<Triangulator> tri_;
@@ -83,10 +87,33 @@ private:
     bool hasK_ = false;
     Mat pBar_, covP_, biasP_, covK_, biasK_, meanP_, kMean_, meanKActive_, sqrtCovP_, sqrtCovK_;
     std::vector<int> active_;
-    Ptr<Triangulator> triMean_;  // T with the model at k-bar + E[k - k-bar]
+    // T as evaluate() runs it: the triangulator's cost, whitener and settings, once for all samples.
+    int cost_ = COST_REPROJECTION;
+    Mat whiten_;
+    SolverSettings triSettings_;
+    Ptr<ImageFormationModel> meanModel_;  // the model at k-bar + E[k - k-bar]
     Mat nominal_;
     int status_ = STATUS_OK;
 };
+
+/** The model at drawn calibrations, for one thread: a copy of the problem's model whose parameters are
+updated in place (the module's models, detail::InPlaceParams), or, for other models, rebuilt by withParams(). */
+class PointSetProblem::CalibrationSample
+{
+public:
+    explicit CalibrationSample(const PointSetProblem& problem);
+    //! The model with the active entries kActive (the others at k-bar + bias); null where it is not a valid model.
+    const ImageFormationModel* at(const Mat& kActive);
+
+private:
+    const PointSetProblem& prob_;
+    Ptr<ImageFormationModel> model_;
+    std::vector<double> k_;
+};
+
+/** The Monte Carlo seed of row `row` of ErrorPropagator::propagateBatch(): `seed` itself for row 0, otherwise a
+SplitMix64 mix of (seed, row) (non-negative, as Params::seed is an int). */
+int monteCarloRowSeed(int seed, int row);
 
 //! Throws StsOutOfRange naming options.probability unless it is 0 (the propagator's own) or in (0, 1).
 void checkPropagationOptions(const PropagationOptions& options);

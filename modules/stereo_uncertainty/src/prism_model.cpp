@@ -197,18 +197,15 @@ void PrismModelImpl::getParams(OutputArray params) const
     }
 }
 
-Ptr<ImageFormationModel> PrismModelImpl::withParams(InputArray params) const
+bool PrismModelImpl::geometryFromParams(const double* p, Geometry& g, int& bad) const
 {
-    const Mat k = detail::toColumnVector(params, "params");
-    if (k.rows != NUM_PARAMS)
-        CV_Error(Error::StsBadArg, format("params must have %d entries (PrismModel::paramNames()), got %d", NUM_PARAMS,
-                                          k.rows));
-    const std::vector<String> names = paramNames();
-    const double* p = k.ptr<double>();
     for (int i = 0; i < NUM_PARAMS; ++i)
         if (!std::isfinite(p[i]))
-            CV_Error(Error::StsBadArg, format("params[%d] (%s) must be finite, got %g", i, names[i].c_str(), p[i]));
-    Geometry g = g_;
+        {
+            bad = i;
+            return false;
+        }
+    g = g_;
     g.fx = p[K_FX]; g.fy = p[K_FY]; g.cx = p[K_CX]; g.cy = p[K_CY]; g.skew = p[K_SKEW];
     g.k1 = p[K_K1]; g.k2 = p[K_K2]; g.glassIndex = p[K_NG];
     Vec3d* normals[2][2] = { { &g.view0Plane1Normal, &g.view0Plane2Normal }, { &g.view1Plane1Normal, &g.view1Plane2Normal } };
@@ -219,8 +216,10 @@ Ptr<ImageFormationModel> PrismModelImpl::withParams(InputArray params) const
             const int base = (j == 0 ? K_PLANE1 : K_PLANE2) + 3 * view;
             for (int a = 0; a < 2; ++a)
                 if (!(std::abs(p[base + a]) < 0.5 * CV_PI - 1e-9))
-                    CV_Error(Error::StsBadArg, format("params[%d] (%s) must be a normal angle in (-pi/2, pi/2), got %g",
-                                                      base + a, names[base + a].c_str(), p[base + a]));
+                {
+                    bad = base + a;
+                    return false;
+                }
             const V3 n = V3(std::tan(p[base]), std::tan(p[base + 1]), 1).normalized();
             *normals[view][j] = Vec3d(n.x(), n.y(), n.z());
             *offsets[view][j] = p[base + 2];
@@ -230,12 +229,49 @@ Ptr<ImageFormationModel> PrismModelImpl::withParams(InputArray params) const
         g.lensFromWorldRotation[i] = p[K_ROT + i];
         g.lensFromWorldTranslation[i] = p[K_TRANS + i];
     }
-    if (!(g.fx > 0) || !(g.fy > 0))
-        CV_Error(Error::StsBadArg, format("params[%d] (%s) must be positive, got %g", g.fx > 0 ? K_FY : K_FX,
-                                          g.fx > 0 ? "fy" : "fx", g.fx > 0 ? g.fy : g.fx));
-    if (!(g.glassIndex >= 1))
-        CV_Error(Error::StsBadArg, format("params[%d] (n_g) must be >= 1, got %g", K_NG, g.glassIndex));
+    bad = !(g.fx > 0) ? K_FX : !(g.fy > 0) ? K_FY : !(g.glassIndex >= 1) ? K_NG : -1;
+    return bad < 0;
+}
+
+Ptr<ImageFormationModel> PrismModelImpl::withParams(InputArray params) const
+{
+    const Mat k = detail::toColumnVector(params, "params");
+    if (k.rows != NUM_PARAMS)
+        CV_Error(Error::StsBadArg, format("params must have %d entries (PrismModel::paramNames()), got %d", NUM_PARAMS,
+                                          k.rows));
+    const double* p = k.ptr<double>();
+    Geometry g;
+    int bad;
+    if (!geometryFromParams(p, g, bad))
+    {
+        const String name = paramNames()[bad];
+        if (!std::isfinite(p[bad]))
+            CV_Error(Error::StsBadArg, format("params[%d] (%s) must be finite, got %g", bad, name.c_str(), p[bad]));
+        if (bad == K_FX || bad == K_FY)
+            CV_Error(Error::StsBadArg, format("params[%d] (%s) must be positive, got %g", bad, name.c_str(), p[bad]));
+        if (bad == K_NG)
+            CV_Error(Error::StsBadArg, format("params[%d] (n_g) must be >= 1, got %g", K_NG, p[bad]));
+        CV_Error(Error::StsBadArg, format("params[%d] (%s) must be a normal angle in (-pi/2, pi/2), got %g", bad,
+                                          name.c_str(), p[bad]));
+    }
     return makePtr<PrismModelImpl>(g, *this);
+}
+
+bool PrismModelImpl::assignParams(const double* k)
+{
+    Geometry g;
+    int bad;
+    if (!geometryFromParams(k, g, bad))
+        return false;
+    try
+    {
+        setGeometry(g, this);  // keeps this model's ray-aiming starts, as withParams() keeps the source's
+    }
+    catch (const cv::Exception&)
+    {
+        return false;  // e.g. a plane out of the field of view: withParams() throws the same
+    }
+    return true;
 }
 
 // ---- file format --------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "opencv2/stereo_uncertainty/models.hpp"
+#include "in_place_params.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -84,7 +85,7 @@ struct TraceFailure
     int surface;  // 1 or 2
 };
 
-class PrismModelImpl CV_FINAL : public PrismModel
+class PrismModelImpl CV_FINAL : public PrismModel, public detail::InPlaceParams
 {
 public:
     explicit PrismModelImpl(const Geometry& g) { setGeometry(g); }
@@ -118,6 +119,10 @@ public:
     int backprojectPoint(int view, const Vec2d& imagePoint, Ray& ray, Matx<double, 6, 2>* dImage = 0,
                          double* dParams = 0) const CV_OVERRIDE;
 
+    // ---- detail::InPlaceParams ----
+    Ptr<ImageFormationModel> copyForUpdates() const CV_OVERRIDE { return makePtr<PrismModelImpl>(*this); }
+    bool assignParams(const double* k) CV_OVERRIDE;
+
     // ---- PrismModel ----
     Geometry getGeometry() const CV_OVERRIDE { return g_; }
 
@@ -128,6 +133,8 @@ public:
 
 private:
     void setGeometry(const Geometry& g, const PrismModelImpl* startsOf = 0);
+    //! The geometry of parameters p (withParams()); false with `bad` the first entry withParams() rejects.
+    bool geometryFromParams(const double* p, Geometry& g, int& bad) const;
     void buildStart(int view);
     int aim(int view, const V3& x, V2& p, V3& c, V3& v) const;
     static void checkView(int view)

@@ -122,10 +122,21 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
     if (biases.needed()) { biases.create(K, 3, CV_64F); B = biases.getMat(); }
     if (status.needed()) { status.create(K, 1, CV_32S); S = status.getMat(); }
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    // Monte Carlo: each row its own random stream, seeded from (seed, row), so that identical rows get
+    // independent samples; it does not depend on which thread runs the row.
+    const MonteCarloPropagator* monteCarlo = dynamic_cast<const MonteCarloPropagator*>(this);
     parallel_for_(Range(0, K), [&](const Range& r) {
         for (int i = r.start; i < r.end; ++i)
         {
-            const PointSetUncertainty u = propagatePoints(triangulator, P.row(i), errors);
+            Ptr<ErrorPropagator> rowPropagator;
+            if (monteCarlo)
+            {
+                MonteCarloPropagator::Params params = monteCarlo->getParams();
+                params.seed = detail::monteCarloRowSeed(params.seed, i);
+                rowPropagator = MonteCarloPropagator::create(params);
+            }
+            const ErrorPropagator& propagator = rowPropagator ? *rowPropagator : *this;
+            const PointSetUncertainty u = propagator.propagatePoints(triangulator, P.row(i), errors);
             const bool ok = u.status == STATUS_OK;
             for (int a = 0; a < 3; ++a)
             {

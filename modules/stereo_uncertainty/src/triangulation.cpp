@@ -37,8 +37,7 @@ public:
         cost_ = params.cost == COST_DEFAULT ? (model->hasExplicitForward() ? COST_REPROJECTION : COST_RAY_DISTANCE)
                                             : params.cost;
         whiten_ = detail::whitener(cov);
-        maxIterations_ = (params.criteria.type & TermCriteria::COUNT) ? params.criteria.maxCount : kDefaultMaxIterations;
-        stepTolerance_ = (params.criteria.type & TermCriteria::EPS) ? params.criteria.epsilon : kDefaultStepTolerance;
+        settings_ = detail::solverSettings(params);
     }
 
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
@@ -52,17 +51,13 @@ public:
     void triangulate(InputArray imagePoints, OutputArray worldPoints, OutputArray status) const CV_OVERRIDE;
 
 private:
-    //! cv::LMSolver from x0 (SOLVER_LMSOLVER); x is its result, not yet checked.
-    int minimizeWithLMSolver(const detail::TriangulationProblem& problem, const Vec3d& x0, Vec3d& x) const;
-
     Ptr<ImageFormationModel> model_;
     int numViews_;
     int cost_;
     Params params_;
     Mat cov_;     // Sigma_p, 2N x 2N
     Mat whiten_;  // Lp^-1, 2N x 2N lower triangular
-    int maxIterations_;     // params_.criteria with the defaults filled in
-    double stepTolerance_;
+    detail::SolverSettings settings_;  // params_ with the criteria's defaults filled in
 };
 
 //! The problem's residual as cv::LMSolver wants it, in scaled coordinates x = x0 + scale * param.
@@ -102,14 +97,16 @@ private:
     double scale_;
 };
 
-int TriangulatorImpl::minimizeWithLMSolver(const detail::TriangulationProblem& problem, const Vec3d& x0, Vec3d& x) const
+//! cv::LMSolver from x0 (SOLVER_LMSOLVER); x is its result, not yet checked.
+int minimizeWithLMSolver(const detail::TriangulationProblem& problem, const detail::SolverSettings& params,
+                         const Vec3d& x0, Vec3d& x)
 {
     const double scale = 1.0 + norm(x0);
     Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
     Mat param = Mat::zeros(3, 1, CV_64F);
-    const int iters = LMSolver::create(cb, maxIterations_, stepTolerance_)->run(param);
-    if (iters < 0 && iters != -maxIterations_)
-        return cost_ == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
+    const int iters = LMSolver::create(cb, params.maxIterations, params.tolerance)->run(param);
+    if (iters < 0 && iters != -params.maxIterations)
+        return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
     // LMSolver also stops on a tiny damped step far from the optimum, or after maxIterations: the caller checks
     // the Gauss-Newton step at the result. It stops too on a relative change of the cost below the tolerance,
     // which the cost's rounding noise (~1e-12 relative) reaches up to ~1e-5 mm short of the optimum on the
@@ -124,9 +121,22 @@ int TriangulatorImpl::minimizeWithLMSolver(const detail::TriangulationProblem& p
     return STATUS_OK;
 }
 
-int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess) const
+}  // namespace
+
+detail::SolverSettings detail::solverSettings(const Triangulator::Params& params)
 {
-    for (int i = 0; i < 2 * numViews_; ++i)
+    SolverSettings s;
+    s.solver = params.solver;
+    s.maxIterations = (params.criteria.type & TermCriteria::COUNT) ? params.criteria.maxCount : kDefaultMaxIterations;
+    s.tolerance = (params.criteria.type & TermCriteria::EPS) ? params.criteria.epsilon : kDefaultStepTolerance;
+    return s;
+}
+
+int detail::triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten,
+                                 const SolverSettings& params, const double* imagePoints, Vec3d& worldPoint,
+                                 const Vec3d* initialGuess)
+{
+    for (int i = 0; i < 2 * model.numViews(); ++i)
         if (!std::isfinite(imagePoints[i]))
             return STATUS_INVALID_INPUT;
     if (initialGuess && !(std::isfinite((*initialGuess)[0]) && std::isfinite((*initialGuess)[1]) &&
@@ -134,7 +144,7 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
         return STATUS_INVALID_INPUT;
 
     detail::TriangulationProblem problem;
-    const int st = problem.init(*model_, cost_, whiten_, imagePoints);
+    const int st = problem.init(model, cost, whiten, imagePoints);
     if (st != STATUS_OK)
         return st;
     Vec3d x0;
@@ -145,9 +155,9 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
     Vec3d x;
     detail::NormalEquations eq;
     int solved;
-    if (params_.solver == SOLVER_FIXED_SIZE)
-        solved = detail::minimizeTriangulationCost(problem, x0, maxIterations_, stepTolerance_, x, eq);
-    else if ((solved = minimizeWithLMSolver(problem, x0, x)) == STATUS_OK && !detail::normalEquations(problem, x, eq))
+    if (params.solver == SOLVER_FIXED_SIZE)
+        solved = detail::minimizeTriangulationCost(problem, x0, params.maxIterations, params.tolerance, x, eq);
+    else if ((solved = minimizeWithLMSolver(problem, params, x0, x)) == STATUS_OK && !detail::normalEquations(problem, x, eq))
         solved = STATUS_NO_CONVERGENCE;
     if (solved != STATUS_OK)
         return solved;
@@ -156,6 +166,13 @@ int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPo
         return accepted;
     worldPoint = x;
     return STATUS_OK;
+}
+
+namespace {
+
+int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess) const
+{
+    return detail::triangulatePointWith(*model_, cost_, whiten_, settings_, imagePoints, worldPoint, initialGuess);
 }
 
 void TriangulatorImpl::triangulate(InputArray imagePoints, OutputArray worldPoints, OutputArray status) const

@@ -50,6 +50,21 @@ step A^-1 g at the last evaluated point is at most kAcceptStep (1 + |x0|) mm and
 STATUS_PARALLEL_RAYS (A not positive definite), STATUS_NO_CONVERGENCE or STATUS_BEHIND_VIEW. */
 int acceptOptimum(const TriangulationProblem& problem, const Vec3d& x0, const Vec3d& x, const NormalEquations& eq);
 
+//! Triangulator::Params as the solvers use them: the #TriangulationSolver, and the criteria with their defaults filled in.
+struct SolverSettings
+{
+    int solver;
+    int maxIterations;
+    double tolerance;
+};
+SolverSettings solverSettings(const Triangulator::Params& params);
+
+/** Triangulator::triangulatePoint() of a triangulator of `model` with the (resolved, not COST_DEFAULT) cost, the
+whitener W of its Sigma_p (whitener()) and params: for callers that triangulate with many models or
+parameter sets (the propagators' drawn calibrations) without a Triangulator for each. */
+int triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten, const SolverSettings& params,
+                         const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

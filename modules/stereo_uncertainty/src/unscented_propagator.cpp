@@ -98,6 +98,7 @@ private:
         std::vector<int> st(L, STATUS_OK);
         parallel_for_(Range(0, L), [&](const Range& r) {
             Mat p, kActive;
+            detail::PointSetProblem::CalibrationSample calibration(prob);
             AutoBuffer<double, 48> y(3 * prob.numPoints());
             for (int l = r.start; l < r.end; ++l)
             {
@@ -112,7 +113,7 @@ private:
                     else
                         kActive += sign * scale * Lk.col(j - mp);
                 }
-                st[l] = prob.evaluate(p, kActive, y.data());
+                st[l] = prob.evaluate(p, kActive, y.data(), calibration);
                 if (st[l] == STATUS_OK)
                     st[l] = g.value(y.data(), G.ptr<double>(l));
             }

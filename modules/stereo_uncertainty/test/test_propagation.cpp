@@ -529,6 +529,38 @@ TEST(StereoUncertainty_MonteCarloPropagator, independentOfThreadCountAndReproduc
     }
 }
 
+TEST(StereoUncertainty_MonteCarloPropagator, batchRowsDrawIndependentlyOfThreadCount)
+{
+    // Three identical rows: each its own stream seeded from (seed, row), so the rows' means differ (by Monte
+    // Carlo error), row 0 is propagatePoint()'s result, and the whole batch is the same on 1 and 2 threads.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
+    Mat rows;
+    for (int i = 0; i < 3; ++i)
+        rows.push_back(p.reshape(1, 1));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 2000;
+    const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp);
+    const InputErrors errors;
+    const int threads = getNumThreads();
+    setNumThreads(1);
+    Mat means1, covs1, st1;
+    mc->propagateBatch(tri, rows, errors, means1, covs1, noArray(), st1);
+    setNumThreads(std::max(2, threads));
+    Mat means2, covs2;
+    mc->propagateBatch(tri, rows, errors, means2, covs2);
+    setNumThreads(threads);
+    ASSERT_EQ(0, countNonZero(st1 != STATUS_OK));
+    EXPECT_EQ(0.0, cv::norm(means1, means2, NORM_INF));
+    EXPECT_EQ(0.0, cv::norm(covs1, covs2, NORM_INF));
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+            EXPECT_NE(0.0, cv::norm(means1.row(a), means1.row(b), NORM_INF)) << "rows " << a << " and " << b;
+    const PointUncertainty single = mc->propagatePoint(tri, p, errors);
+    EXPECT_EQ(0.0, cv::norm(Mat(single.mean).reshape(1, 1), means1.row(0), NORM_INF));
+}
+
 TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeReachesTheTolerance)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

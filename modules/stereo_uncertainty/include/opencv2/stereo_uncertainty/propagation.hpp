@@ -241,6 +241,10 @@ public:
     @param covariances output K x 9 CV_64F, row-major 3x3 per point, mm^2.
     @param biases optional output K x 3 CV_64F (w.r.t. T(p-bar, k-bar)).
     @param status optional output K x 1 CV_32S #Status.
+
+    A MonteCarloPropagator draws each row from its own random stream, seeded from (Params::seed, row index)
+    (row 0 from Params::seed itself, as propagatePoint() does): identical rows get independent samples, and the
+    results do not depend on the number of threads.
      */
     CV_WRAP void propagateBatch(const Ptr<Triangulator>& triangulator, InputArray imagePoints, const InputErrors& errors,
                                 OutputArray means, OutputArray covariances, OutputArray biases = noArray(),

@@ -13,7 +13,7 @@ fi
 HTML="$OUT/html"
 for page in index tutorial_stereo_uncertainty_rig_accuracy stereo_uncertainty_methods \
             stereo_uncertainty_triangulation_costs stereo_uncertainty_linearization stereo_uncertainty_unscented \
-            stereo_uncertainty_monte_carlo stereo_uncertainty_prism_model md_doc_conventions group__stereo__uncertainty; do
+            stereo_uncertainty_monte_carlo stereo_uncertainty_methods_point_sampling stereo_uncertainty_prism_model md_doc_conventions group__stereo__uncertainty; do
   [ -s "$HTML/$page.html" ] && pass "page $page" || fail "page $page.html was not generated"
 done
 

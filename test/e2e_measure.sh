@@ -11,11 +11,12 @@ j = json.load(open(sys.argv[1]))
 assert j["kind"] == "length" and j["unit"] == "mm", j["kind"]
 assert abs(j["true_value"] - float(sys.argv[2])) < 1e-9, j["true_value"]
 m = j["methods"]
-assert sorted(m) == sorted(["linear", "unscented", "montecarlo", "interval-linear", "interval-unscented", "ellipsoid"]), list(m)
+assert sorted(m) == sorted(["linear", "unscented", "montecarlo", "point-sampling", "interval-linear",
+                           "interval-unscented", "ellipsoid"]), list(m)
 for k, v in m.items():
     assert v["status"] == "ok", (k, v["status"])
     assert len(v["interval"]) == 2 and v["interval"][0] < v["interval"][1], (k, v["interval"])
-for k in ("linear", "unscented", "montecarlo"):
+for k in ("linear", "unscented", "montecarlo", "point-sampling"):
     for f in ("mean", "bias", "sigma"):
         assert isinstance(m[k][f], float), (k, f)
     assert abs(m[k]["bias"] - (m[k]["mean"] - j["true_value"])) < 1e-9
@@ -36,6 +37,13 @@ e, il, iu = m["ellipsoid"]["interval"], m["interval-linear"]["interval"], m["int
 assert iu[0] <= e[0] + 1e-12 and e[1] <= iu[1] + 1e-12, (e, iu)
 w = iu[1] - iu[0]
 assert abs(il[0] - iu[0]) < 0.01 * w and abs(il[1] - iu[1]) < 0.01 * w, (il, iu)
+# Point sampling: the sample-based fields and its check; its interval within 5% of the MC width of MC's.
+ps = m["point-sampling"]
+assert ps["samples"] == 20000 and ps["failed"] == 0, ps
+for f in ("shortest_interval", "stderr_interval", "skewness", "point_skewness"):
+    assert f in ps, f
+assert 0 < ps["point_skewness"] < 0.3, ps["point_skewness"]
+assert abs(ps["interval"][0] - lo) <= 0.05 * (hi - lo) and abs(ps["interval"][1] - hi) <= 0.05 * (hi - lo), ps["interval"]
 print("MC", mc["interval"], "skewness", round(mc["skewness"], 3), "IA-UT", iu, "ellipsoid", e)
 PY
 }

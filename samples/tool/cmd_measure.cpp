@@ -59,6 +59,9 @@ struct MethodRun
 
 std::vector<double> pair(double a, double b) { return {a, b}; }
 
+//! A method whose moments come from samples (Monte Carlo, point sampling): it has the sample-based extras.
+bool sampled(const MeasurementUncertainty& u) { return u.analysis == ANALYSIS_MOMENTS && u.numSamples > 0; }
+
 /** The status written for a method: STATUS_OK only when every number written for it is finite. The library
 already reports a non-finite result as MEASUREMENT_NOT_FINITE; this keeps NaN out of the file regardless
 (cv::FileStorage writes ".Nan", which is not JSON). */
@@ -71,8 +74,9 @@ int writtenStatus(const MeasurementUncertainty& u)
         v.insert(v.end(), {u.mean, u.bias, u.sigma});
     else
         v.push_back(u.regionQuantile);
-    if (u.method == METHOD_MONTE_CARLO && u.analysis == ANALYSIS_MOMENTS)
+    if (sampled(u))
     {
+        v.push_back(u.pointSkewness);
         v.insert(v.end(), {u.shortestInterval.lower, u.shortestInterval.upper, u.stderrLower, u.stderrUpper,
                            u.stderrShortestLower, u.stderrShortestUpper, u.stderrMean, u.stderrSigma, u.skewness,
                            u.stderrSkewness});
@@ -97,8 +101,10 @@ int cmdMeasure(int argc, char** argv)
          "middle point) or 4 (between segments 1-2 and 3-4); polyline 2 or more. Values may start with '-' "
          "(--points -0.5,0,10;0.5,0,10 or --points=-0.5,0,10;0.5,0,10)"},
         {"method", "M", "all",
-         false, "linear, unscented, montecarlo, interval-linear, interval-unscented, ellipsoid (range over the "
-                "chi2 ellipsoid of the UT's points), a comma-separated list, or all"},
+         false, "linear, unscented, montecarlo, point-sampling (the UT's joint Gaussian of the points sampled through "
+                "the measurement: skewed measurements at a small fraction of Monte Carlo's cost), interval-linear, "
+                "interval-unscented, ellipsoid (range over the chi2 ellipsoid of the UT's points), a comma-separated "
+                "list, or all"},
         {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"}};
     for (const OptionSpec& s : errorOptionSpecs())
         specs.push_back(s);
@@ -114,7 +120,7 @@ int cmdMeasure(int argc, char** argv)
     if (fmt == "csv")
         throw UsageError(out + ": measure writes a structured file: use .json, .yml or .xml");
     const std::vector<std::string> methods = methodList(
-        opts, {"linear", "unscented", "montecarlo", "interval-linear", "interval-unscented", "ellipsoid", "all"});
+        opts, {"linear", "unscented", "montecarlo", "point-sampling", "interval-linear", "interval-unscented", "ellipsoid", "all"});
     const double probability = probabilityOption(opts);
     const std::string kind = opts.str("kind");
     const std::vector<cv::Vec3d> X = parsePoints(opts.str("points"));
@@ -166,7 +172,7 @@ int cmdMeasure(int argc, char** argv)
                 fs << "interval" << pair(u.interval.lower, u.interval.upper);
                 if (u.analysis != ANALYSIS_MOMENTS)
                     fs << "region_quantile" << u.regionQuantile << "region_dof" << u.regionDof;
-                if (u.method == METHOD_MONTE_CARLO && u.analysis == ANALYSIS_MOMENTS)
+                if (sampled(u))
                 {
                     fs << "shortest_interval" << pair(u.shortestInterval.lower, u.shortestInterval.upper);
                     fs << "stderr_interval" << pair(u.stderrLower, u.stderrUpper);
@@ -177,9 +183,11 @@ int cmdMeasure(int argc, char** argv)
                     fs << "edges" << std::vector<double>(u.histogramEdges.begin<double>(), u.histogramEdges.end<double>());
                     fs << "counts" << std::vector<int>(u.histogramCounts.begin<int>(), u.histogramCounts.end<int>());
                     fs << "}";
+                    if (u.method == METHOD_POINT_SAMPLING)
+                        fs << "point_skewness" << u.pointSkewness;
                 }
             }
-            if (u.method == METHOD_MONTE_CARLO)
+            if (u.numSamples > 0)
                 fs << "samples" << u.numSamples << "failed" << u.numFailed;
             fs << "}";
         }

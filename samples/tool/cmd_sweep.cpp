@@ -70,7 +70,7 @@ std::vector<std::string> segmentColumns(const std::string& method)
     std::vector<std::string> c;
     for (const char* f : {"mean", "bias", "sigma", "lower", "upper"})
         c.push_back(m + "_" + f);
-    if (m == "montecarlo")
+    if (m == "montecarlo" || m == "point_sampling")
         for (const char* f : {"shortest_lower", "shortest_upper", "stderr_mean", "stderr_sigma", "stderr_lower",
                               "stderr_upper", "skewness", "stderr_skewness", "failed"})
             c.push_back(m + "_" + f);
@@ -165,7 +165,7 @@ int sweepSegments(const Options& opts, const Calibration& calib, const std::vect
                                             ->estimate(tri, length, P, errors, truePoints);
                                 if (st == STATUS_OK && r.status != STATUS_OK)
                                     st = r.status;
-                                appendSegmentResult(r, m == "montecarlo", row);
+                                appendSegmentResult(r, m == "montecarlo" || m == "point-sampling", row);
                             }
                             rows.push_back(row);
                             status.push_back(st >= 100 ? measurementStatusName(st) : statusName(st));
@@ -195,7 +195,8 @@ int cmdSweep(int argc, char** argv)
          "0.8 = near the edge)"},
         {"y", "LIST", "0", false, "y positions, mm"},
         {"method", "M", "linear,unscented", false,
-         "linear, unscented, montecarlo (segments also interval-linear, interval-unscented, ellipsoid), a "
+         "linear, unscented, montecarlo (segments also point-sampling, interval-linear, interval-unscented, "
+         "ellipsoid), a "
          "comma-separated list, or all"},
         {"output", "OUT", "", true, "one row per grid cell: .csv, .yml, .json or .xml"}};
     for (const OptionSpec& s : errorOptionSpecs())
@@ -219,8 +220,8 @@ int cmdSweep(int argc, char** argv)
         throw UsageError("--grid: '" + grid + "' is not one of points, segments");
     const std::vector<std::string> methods =
         grid == "points" ? methodList(opts, {"linear", "unscented", "montecarlo", "all"})
-                         : methodList(opts, {"linear", "unscented", "montecarlo", "interval-linear", "interval-unscented",
-                                             "ellipsoid", "all"});
+                         : methodList(opts, {"linear", "unscented", "montecarlo", "point-sampling", "interval-linear",
+                                             "interval-unscented", "ellipsoid", "all"});
     const std::vector<double> zs = parseRangeOrList(opts.str("z"), "--z"), ys = parseRangeOrList(opts.str("y"), "--y");
     const bool absoluteX = opts.has("x") && !opts.str("x").empty();
     const std::vector<double> xs = parseRangeOrList(absoluteX ? opts.str("x") : opts.str("x-frac"), absoluteX ? "--x" : "--x-frac");

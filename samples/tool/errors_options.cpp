@@ -24,7 +24,9 @@ std::vector<OptionSpec> errorOptionSpecs()
          "include calibration error: Sigma_k from FILE (nodes calibration_covariance or calibration_std_deviations), "
          "or, with no value, the calibration file's own"},
         {"samples", "N", "100000", false, "Monte Carlo samples"},
-        {"seed", "K", "20181206", false, "Monte Carlo random seed"},
+        {"point-samples", "N", "20000", false,
+         "point-sampling: samples of the points' joint Gaussian (the UT's, with --alpha --beta --kappa)"},
+        {"seed", "K", "20181206", false, "Monte Carlo (and point-sampling) random seed"},
         {"alpha", "A", "1", false, "unscented transform alpha"},
         {"beta", "B", "0", false, "unscented transform beta"},
         {"kappa", "K", "4", false, "unscented transform kappa"},
@@ -37,6 +39,25 @@ double probabilityOption(const Options& opts)
     const double p = opts.number("probability");
     if (!(p > 0 && p < 1))
         throw UsageError("--probability: must be in (0, 1), got " + opts.str("probability"));
+    return p;
+}
+
+/** The sampling parameters of a method that samples: the count of option `countOption` (in [2, 10^8]), --seed
+(in [0, 2^31 - 1]), --probability, and whether to keep the samples. */
+template <class Params>
+Params samplingParams(const Options& opts, const std::string& countOption, bool keepSamples)
+{
+    Params p;
+    const long long n = opts.integer(countOption);
+    if (n < 2 || n > 100000000)
+        throw UsageError("--" + countOption + ": must be between 2 and 10^8, got " + opts.str(countOption));
+    p.numSamples = (int)n;
+    const long long seed = opts.integer("seed");
+    if (seed < 0 || seed > 2147483647)
+        throw UsageError("--seed: must be between 0 and 2^31-1, got " + opts.str("seed"));
+    p.seed = (int)seed;
+    p.probability = probabilityOption(opts);
+    p.keepSamples = keepSamples;
     return p;
 }
 
@@ -88,20 +109,11 @@ cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options
         return UnscentedPropagator::create(p);
     }
     if (method == "montecarlo")
-    {
-        MonteCarloPropagator::Params p;
-        const long long n = opts.integer("samples");
-        if (n < 2 || n > 100000000)
-            throw UsageError("--samples: must be between 2 and 10^8, got " + opts.str("samples"));
-        p.numSamples = (int)n;
-        const long long seed = opts.integer("seed");
-        if (seed < 0 || seed > 2147483647)
-            throw UsageError("--seed: must be between 0 and 2^31-1, got " + opts.str("seed"));
-        p.seed = (int)seed;
-        p.probability = probabilityOption(opts);
-        p.keepSamples = keepSamples;
-        return MonteCarloPropagator::create(p);
-    }
+        return MonteCarloPropagator::create(samplingParams<MonteCarloPropagator::Params>(opts, "samples", keepSamples));
+    if (method == "point-sampling")
+        return PointSamplingPropagator::create(
+            samplingParams<PointSamplingPropagator::Params>(opts, "point-samples", keepSamples),
+            makePropagator("unscented", opts));
     throw UsageError("unknown method '" + method + "'");
 }
 

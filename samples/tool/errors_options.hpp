@@ -23,13 +23,14 @@ With sigmaP > 0 that sigma_p (px) is used instead of --sigma-p / --image-cov (a 
 cv::stereo_uncertainty::InputErrors inputErrors(const Options& opts, const cv::stereo_uncertainty::Calibration& calib,
                                                 double sigmaP = 0);
 
-/** A propagator of a method name ("linear", "unscented", "montecarlo") with the options' parameters; a Monte
-Carlo propagator keeps its samples when keepSamples. */
+/** A propagator of a method name ("linear", "unscented", "montecarlo", "point-sampling") with the options'
+parameters; a sampling propagator keeps its samples when keepSamples. */
 cv::Ptr<cv::stereo_uncertainty::ErrorPropagator> makePropagator(const std::string& method, const Options& opts,
                                                                bool keepSamples = false);
 
 /** A measurement propagator for a method name of `measure`/`sweep`: linear, unscented, montecarlo (moments),
-interval-linear, interval-unscented (the paper's interval analysis), ellipsoid (the exact range over the UT's
+point-sampling (the UT's points' Gaussian sampled through r), interval-linear, interval-unscented (the paper's
+interval analysis), ellipsoid (the exact range over the UT's
 confidence ellipsoid), with the options' parameters and probability P. */
 cv::Ptr<cv::stereo_uncertainty::MeasurementPropagator> makeMeasurementPropagator(const std::string& method,
                                                                                const Options& opts, double probability);

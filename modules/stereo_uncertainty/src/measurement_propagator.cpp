@@ -164,6 +164,7 @@ public:
         meas->value(ref.ptr<double>(), M, u.trueValue);
         u.numSamples = e.monteCarlo.numSamples;
         u.numFailed = e.monteCarlo.numFailed;
+        u.pointSkewness = e.pointSkewness;
         if (u.status == STATUS_OK)
         {
             if (momentsOnly)
@@ -180,7 +181,10 @@ private:
     void setMoments(const FunctionUncertainty& e, int index, MeasurementUncertainty& u) const
     {
         u.mean = e.mean.at<double>(index);
-        u.sigma = std::sqrt(std::max(0.0, e.covariance.at<double>(index, index)));
+        const double var = e.covariance.at<double>(index, index);
+        if (var < 0)  // a propagator's estimate that is not a variance (the UT's own case is its status)
+            u.status = STATUS_NEGATIVE_VARIANCE;
+        u.sigma = std::sqrt(std::max(0.0, var));
         u.bias = u.mean - u.trueValue;
     }
 
@@ -188,6 +192,8 @@ private:
     {
         const double P = params_.probability;
         setMoments(e, 0, u);
+        if (u.status != STATUS_OK)
+            return;
         if (!fromSamples(e))
         {
             const double z = normalQuantile(0.5 * (1 + P));
@@ -215,6 +221,8 @@ private:
         const double P = params_.probability;
         const int M = reference.rows, n = 3 * M;
         setMoments(e, n, u);
+        if (u.status != STATUS_OK)
+            return;
         const Mat mean = e.mean.rowRange(0, n).clone(), cov = e.covariance(Rect(0, 0, n, n)).clone();
         u.points.method = u.method;
         u.points.status = STATUS_OK;

@@ -22,6 +22,7 @@ String statusName(int status)
     case STATUS_PARALLEL_RAYS: return "parallel_rays";
     case STATUS_INVALID_INPUT: return "invalid_input";
     case STATUS_DISTORTION_FOLD: return "distortion_fold";
+    case STATUS_NEGATIVE_VARIANCE: return "negative_variance";
     default: return "unknown";
     }
 }

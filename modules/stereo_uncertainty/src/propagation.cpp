@@ -157,9 +157,10 @@ Ptr<ErrorPropagator> createErrorPropagator(int method)
     case METHOD_LINEARIZATION: return LinearizationPropagator::create();
     case METHOD_UNSCENTED: return UnscentedPropagator::create();
     case METHOD_MONTE_CARLO: return MonteCarloPropagator::create();
+    case METHOD_POINT_SAMPLING: return PointSamplingPropagator::create();
     default:
-        CV_Error(Error::StsOutOfRange,
-                 format("method must be METHOD_LINEARIZATION, METHOD_UNSCENTED or METHOD_MONTE_CARLO, got %d", method));
+        CV_Error(Error::StsOutOfRange, format("method must be METHOD_LINEARIZATION, METHOD_UNSCENTED, METHOD_MONTE_CARLO "
+                                              "or METHOD_POINT_SAMPLING, got %d", method));
     }
 }
 

@@ -134,6 +134,11 @@ private:
         }
         e.mean = mean.t();
         e.covariance = 0.5 * (cov + cov.t());
+        // A negative centre weight (lambda < 0, e.g. kappa < 0 with alpha = 1) can make a variance negative: that
+        // is a status of its own, not a variance to clamp to 0 (a silent sigma of 0).
+        for (int i = 0; i < q; ++i)
+            if (e.covariance.at<double>(i, i) < 0)
+                e.status = STATUS_NEGATIVE_VARIANCE;
     }
 
     Params params_;

@@ -10,19 +10,7 @@ using namespace cv::stereo_uncertainty;
 // ---- helpers ------------------------------------------------------------------------------------------
 
 //! Stacked image points (one row per world point) of points every view sees.
-Mat imagePointsOf(const ImageFormationModel& model, const std::vector<Vec3d>& X)
-{
-    Mat P((int)X.size(), 2 * model.numViews(), CV_64F);
-    for (size_t j = 0; j < X.size(); ++j)
-        for (int i = 0; i < model.numViews(); ++i)
-        {
-            Vec2d q;
-            CV_Assert(model.projectPoint(i, X[j], q) == STATUS_OK);
-            P.at<double>((int)j, 2 * i) = q[0];
-            P.at<double>((int)j, 2 * i + 1) = q[1];
-        }
-    return P;
-}
+using su_test::imagePointsOf;
 
 Mat pointMatrix(const std::vector<Vec3d>& X) { return Mat((int)X.size(), 3, CV_64F, (void*)X.data()).clone(); }
 

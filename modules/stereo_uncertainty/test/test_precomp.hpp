@@ -95,6 +95,21 @@ inline ::testing::AssertionResult jacobianNear(const cv::Mat& analytic, const cv
     return ::testing::AssertionSuccess();
 }
 
+//! The true image points of world points X (M x 2N, one point per row, views in order): every view must see them.
+inline cv::Mat imagePointsOf(const cv::stereo_uncertainty::ImageFormationModel& model, const std::vector<cv::Vec3d>& X)
+{
+    cv::Mat P((int)X.size(), 2 * model.numViews(), CV_64F);
+    for (size_t j = 0; j < X.size(); ++j)
+        for (int i = 0; i < model.numViews(); ++i)
+        {
+            cv::Vec2d q;
+            CV_Assert(model.projectPoint(i, X[j], q) == cv::stereo_uncertainty::STATUS_OK);
+            P.at<double>((int)j, 2 * i) = q[0];
+            P.at<double>((int)j, 2 * i + 1) = q[1];
+        }
+    return P;
+}
+
 /** A realistic calibration covariance Sigma_k of a two-view PinholeRigModel (the issue's example): standard
 deviations of 0.1% on the focal lengths, 0.5 px on the principal points, 1e-3 on k1, and 0.1 mrad on the
 rotation and 0.1 mm on the translation of camera 2 (view 0's pose is the world frame); diagonal. */

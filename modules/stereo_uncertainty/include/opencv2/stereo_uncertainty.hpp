@@ -6,6 +6,7 @@
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "opencv2/stereo_uncertainty/triangulation.hpp"
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "opencv2/stereo_uncertainty/point_sampling.hpp"
 #include "opencv2/stereo_uncertainty/measurements.hpp"
 #include "opencv2/stereo_uncertainty/io.hpp"
 #include "opencv2/stereo_uncertainty/utility.hpp"

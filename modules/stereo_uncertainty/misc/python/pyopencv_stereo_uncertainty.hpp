@@ -14,6 +14,7 @@ typedef PrismModel::Geometry PrismModel_Geometry;
 typedef Triangulator::Params Triangulator_Params;
 typedef UnscentedPropagator::Params UnscentedPropagator_Params;
 typedef MonteCarloPropagator::Params MonteCarloPropagator_Params;
+typedef PointSamplingPropagator::Params PointSamplingPropagator_Params;
 typedef MeasurementPropagator::Params MeasurementPropagator_Params;
 }  // namespace stereo_uncertainty
 }  // namespace cv

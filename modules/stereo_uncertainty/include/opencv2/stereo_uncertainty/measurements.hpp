@@ -295,7 +295,7 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
         : trueValue(0), mean(0), bias(0), sigma(0), status(STATUS_OK), method(METHOD_LINEARIZATION),
           analysis(ANALYSIS_MOMENTS), regionQuantile(0), regionDof(0), stderrMean(0), stderrSigma(0), stderrLower(0),
           stderrUpper(0), stderrShortestLower(0), stderrShortestUpper(0), skewness(0), stderrSkewness(0),
-          numSamples(0), numFailed(0)
+          numSamples(0), numFailed(0), pointSkewness(0)
     {}
     CV_PROP_RW double trueValue;  //!< r-bar = r(true points)
     CV_PROP_RW double mean;       //!< E[r^]
@@ -313,7 +313,7 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     CV_PROP_RW double regionQuantile;       //!< the squared half-width factor of the region (e.g. chi2_d(P))
     CV_PROP_RW int regionDof;               //!< d
 
-    // ---- Monte Carlo (ANALYSIS_MOMENTS with a MonteCarloPropagator) ----
+    // ---- Monte Carlo and point sampling (ANALYSIS_MOMENTS with a propagator that samples) ----
     CV_PROP_RW double stderrMean;   //!< standard error of mean
     CV_PROP_RW double stderrSigma;  //!< standard error of sigma
     CV_PROP_RW double stderrLower;  //!< standard error of interval.lower (order statistics)
@@ -333,6 +333,11 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     CV_PROP_RW int numSamples;         //!< samples drawn
     CV_PROP_RW int numFailed;          //!< samples where triangulation failed or r was degenerate (not used)
     CV_PROP_RW Mat samples;            //!< (numSamples - numFailed) x 1 CV_64F, when Params::keepSamples
+    /** PointSamplingPropagator: the check of its Gaussian points, the largest skewness of a point predicted from
+    its bias (FunctionUncertainty::pointSkewness; 0 for the other methods). Below 0.3 its errors against Monte
+    Carlo met the goals on every segment experiment; at 0.6 the mean is off by 0.1 sigma (see
+    @ref stereo_uncertainty_methods_point_sampling). */
+    CV_PROP_RW double pointSkewness;
 };
 
 /** @brief Estimates the error of a measurement r from the errors of the image points and of the calibration.

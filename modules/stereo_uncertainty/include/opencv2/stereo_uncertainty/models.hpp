@@ -30,12 +30,17 @@ enum Status
     STATUS_WRONG_CHANNEL = 6,             //!< the pixel does not belong to the requested view (prism: other half of the sensor)
     STATUS_PARALLEL_RAYS = 7,             //!< the views' rays are (nearly) parallel: the point is not determined
     STATUS_INVALID_INPUT = 8,             //!< an input value of this point is not finite
-    STATUS_DISTORTION_FOLD = 9            //!< the point lies where the view's lens distortion folds over (is not one-to-one)
+    STATUS_DISTORTION_FOLD = 9,           //!< the point lies where the view's lens distortion folds over (is not one-to-one)
+    /** an estimated variance came out negative: the unscented transform with a negative centre weight
+    (lambda < 0, e.g. kappa < 0 with alpha = 1) gives a covariance that is not positive semi-definite, and the
+    measurement's sigma (or a point sampling of its points) is then not defined. Reported instead of clamping the
+    variance to 0 (a silent sigma of 0). */
+    STATUS_NEGATIVE_VARIANCE = 10
 };
 
 /** @brief Short lower-case name of a #Status value ("ok", "behind_view", "outside_image", "no_convergence",
 "total_internal_reflection", "missed_surface", "wrong_channel", "parallel_rays", "invalid_input",
-"distortion_fold"), used in the
+"distortion_fold", "negative_variance"), used in the
 tool's outputs. Unknown values give "unknown".
  */
 CV_EXPORTS_W String statusName(int status);

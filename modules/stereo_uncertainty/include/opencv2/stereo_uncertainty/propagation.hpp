@@ -18,7 +18,8 @@ enum PropagationMethod
 {
     METHOD_LINEARIZATION = 0,  //!< eq. (8)-(10), LinearizationPropagator
     METHOD_UNSCENTED = 1,      //!< eq. (12)-(14), UnscentedPropagator
-    METHOD_MONTE_CARLO = 2     //!< the reference, MonteCarloPropagator
+    METHOD_MONTE_CARLO = 2,    //!< the reference, MonteCarloPropagator
+    METHOD_POINT_SAMPLING = 3  //!< beyond the paper: the points' Gaussian sampled through g, PointSamplingPropagator
 };
 
 /** @brief What is known of the errors of the inputs of triangulation: the input of every propagator.
@@ -181,6 +182,9 @@ struct CV_EXPORTS FunctionUncertainty
     /** Monte Carlo extras (d = q); for a method without samples all zero/empty. monteCarlo.samples holds the
     samples of g when PropagationOptions::keepSamples asked for them (or the propagator's own parameters keep them). */
     MonteCarloStatistics monteCarlo;
+    /** PointSamplingPropagator's check of its assumption that the points are Gaussian: the largest skewness of a
+    point predicted from its bias (see PointSamplingPropagator); 0 for the other methods. */
+    double pointSkewness = 0;
 };
 
 /** @brief Estimates the error of triangulated points from the errors of the image points and of the calibration.
@@ -284,7 +288,8 @@ is the Cholesky factor L (columns of L) of the random block; if that block is on
 
 lambda = alpha^2 (m + kappa) - m; weights w_m0 = lambda/(m+lambda), w_c0 = w_m0 + (1 - alpha^2 + beta),
 w_i = 1/(2(m+lambda)). The centre weights are negative when lambda < 0 (kappa < m(1/alpha^2 - 1)): the
-covariance estimate is then not guaranteed positive semi-definite. alpha <= 0 or m + lambda <= 0 is rejected.
+covariance estimate is then not guaranteed positive semi-definite, and a negative variance of any output is
+reported as STATUS_NEGATIVE_VARIANCE (not clamped to 0). alpha <= 0 or m + lambda <= 0 is rejected.
  */
 class CV_EXPORTS_W UnscentedPropagator : public ErrorPropagator
 {

@@ -215,6 +215,30 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
             with self.assertRaises(cv.error):
                 su.writeCalibration(os.path.join(directory, "no-such-dir", "rig.yml"), calibration)
 
+    def test_pointSamplingOfASkewedSegment(self):
+        """PointSamplingPropagator from Python: its parameters, and the endoscope's skewed 1 mm x-segment at
+        z = 40 mm (sigma_p = 0.3 px) with its sample-based extras (Monte Carlo 10^6: mean 1.290, sigma 0.342,
+        skewness 1.85; 2*10^4 samples have standard errors 0.0024 and 0.003)."""
+        su = cv.stereo_uncertainty
+        params = su.PointSamplingPropagator.Params()
+        params.numSamples = 20000
+        params.seed = 7
+        ps = su.PointSamplingPropagator.create(params)
+        self.assertEqual(ps.getParams().seed, 7)
+        self.assertEqual(ps.method(), su.METHOD_POINT_SAMPLING)
+        endo = su.builtinModel("paper-endoscope")
+        X = np.array([[-0.5, 0, 40], [0.5, 0, 40]])
+        P = stacked_image_points(endo, X)
+        errors = su.InputErrors()
+        errors.imagePointCov = np.array([[0.09]])
+        tri = su.Triangulator.create(endo, errors.imagePointCov)
+        u = su.estimateMeasurementUncertainty(ps, tri, su.SegmentLength.create(), P, errors, X)
+        self.assertEqual(u.status, su.STATUS_OK)
+        self.assertAlmostEqual(u.mean, 1.290, delta=0.02)
+        self.assertAlmostEqual(u.sigma, 0.342, delta=0.02)
+        self.assertGreater(u.skewness, 1.5)
+        self.assertLess(u.pointSkewness, 0.3)
+
     def test_unknownBuiltinModelRaises(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereo_uncertainty.builtinModel("no-such-model")

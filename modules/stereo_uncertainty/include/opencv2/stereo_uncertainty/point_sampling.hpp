@@ -1,0 +1,73 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+#ifndef OPENCV_STEREO_UNCERTAINTY_POINT_SAMPLING_HPP
+#define OPENCV_STEREO_UNCERTAINTY_POINT_SAMPLING_HPP
+
+#include "opencv2/stereo_uncertainty/propagation.hpp"
+
+namespace cv {
+namespace stereo_uncertainty {
+
+//! @addtogroup stereo_uncertainty_propagation
+//! @{
+
+/** @brief Point sampling: the distribution of a function of the points from the points' joint Gaussian
+(METHOD_POINT_SAMPLING), for skewed measurements at a small fraction of Monte Carlo's cost.
+
+The triangulated points are near-Gaussian (the paper's and the reproduction's Fig. 7) while a measurement r of
+them bends: a segment whose length is comparable to its end points' depth error has a skewed, biased length
+even though each end point is Gaussian. This method therefore
+1. estimates the joint mean (with the point bias) and covariance of the M points (3M x 3M, correlated through
+   the calibration error) with a point propagator: the unscented transform by default, 2m + 1 triangulations;
+2. draws Params::numSamples samples y ~ N(mean, covariance) and evaluates only the cheap function g(y) (r, a
+   few nanoseconds) on each: no triangulation per sample;
+3. reports the sample mean, covariance and MonteCarloStatistics of g (percentile interval with the standard
+   errors of its bounds; MeasurementPropagator adds the shortest interval, skewness and histogram).
+
+The standard errors it reports are those of its own sampling (its numerical precision), not of a Monte Carlo
+of the triangulation. What it cannot see is the points' own non-Gaussianity (the depth of a point is about
+1/disparity, skewed when the disparity's error is not small against the disparity): the check is the points'
+skewness predicted from their bias, FunctionUncertainty::pointSkewness (MeasurementUncertainty::pointSkewness),
+see @ref stereo_uncertainty_methods_point_sampling for the measured errors and where they pass the goals.
+
+propagatePoints() of this propagator gives the point propagator's mean and covariance up to sampling noise.
+Samples are drawn in blocks of 1024 with one cv::RNG per block seeded from Params::seed and the block index,
+so the results do not depend on the number of threads. A points' covariance that is not positive
+semi-definite beyond rounding (a UT with negative centre weights) gives STATUS_NEGATIVE_VARIANCE.
+
+**Thread safety.** Immutable after create(); the const methods may be called concurrently.
+ */
+class CV_EXPORTS_W PointSamplingPropagator : public ErrorPropagator
+{
+public:
+    //! Samples, seed and intervals.
+    struct CV_EXPORTS_W_SIMPLE Params
+    {
+        //! The defaults below.
+        CV_WRAP Params() : numSamples(20000), seed(20181206), probability(0.9545), keepSamples(false) {}
+        /** Samples of the points' Gaussian, >= 2. Default 2*10^4: the sampling standard error of sigma is
+        about 1/sqrt(2 n) = 0.5% (more for a heavy-tailed r), that of a 95.45% bound under 1% of the interval. */
+        CV_PROP_RW int numSamples;
+        CV_PROP_RW int seed;            //!< random seed. Default 20181206.
+        CV_PROP_RW double probability;  //!< P of the percentile intervals, in (0, 1). Default 0.9545.
+        CV_PROP_RW bool keepSamples;    //!< keep the samples of g in MonteCarloStatistics::samples. Default false.
+    };
+
+    /** @param params the sampling.
+    @param pointPropagator the propagator of the points' joint mean and covariance; empty (default): an
+    UnscentedPropagator with the paper's parameters (alpha = 1, beta = 0, kappa = 4).
+    @throws cv::Exception (StsOutOfRange) naming the field for numSamples < 2 or a probability outside (0, 1). */
+    CV_WRAP static Ptr<PointSamplingPropagator> create(const PointSamplingPropagator::Params& params = PointSamplingPropagator::Params(),
+                                                       const Ptr<ErrorPropagator>& pointPropagator = Ptr<ErrorPropagator>());
+    //! The parameters it was created with.
+    CV_WRAP virtual PointSamplingPropagator::Params getParams() const = 0;
+    //! The propagator of the points' Gaussian.
+    CV_WRAP virtual Ptr<ErrorPropagator> getPointPropagator() const = 0;
+};
+
+//! @}
+
+}  // namespace stereo_uncertainty
+}  // namespace cv
+
+#endif  // OPENCV_STEREO_UNCERTAINTY_POINT_SAMPLING_HPP

@@ -1,0 +1,275 @@
+// This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
+// It is subject to the license terms in the LICENSE file found in the top-level directory.
+//
+// PointSamplingPropagator (the points' joint Gaussian sampled through the measurement) against Monte Carlo on
+// both built-in systems, its determinism, its point non-Gaussianity check, and the UT's negative variance.
+#include "test_precomp.hpp"
+
+namespace opencv_test {
+namespace {
+
+using namespace cv::stereo_uncertainty;
+
+/** Tolerances: a figure of point sampling (K samples of the points' Gaussian) agrees with Monte Carlo (n
+samples of the triangulation) within `claim` plus 4 combined standard errors, sqrt(se_MC^2 + se_PS^2), each
+the method's own (of the mean sigma / sqrt(n), of sigma from the fourth moment, of a percentile bound from order
+statistics). The claims are the method's approximation errors measured against a 10^6 Monte Carlo on the
+reproduction's segments (doc/methods/point_sampling.markdown): at most 0.013 sigma for the mean, 1.2% for
+sigma, 1.9% of the width for a bound, here rounded up to 0.02 sigma, 1.5%, 2%. */
+const double kSe = 4.0;
+
+using su_test::imagePointsOf;
+
+//! g(y) = y for M points.
+class Identity CV_FINAL : public PointFunction
+{
+public:
+    explicit Identity(int n) : n_(n) {}
+    int dims() const CV_OVERRIDE { return n_; }
+    int value(const double* y, double* g) const CV_OVERRIDE
+    {
+        std::copy(y, y + n_, g);
+        return STATUS_OK;
+    }
+    int jacobian(const double*, double* J) const CV_OVERRIDE
+    {
+        std::fill(J, J + n_ * n_, 0.0);
+        for (int i = 0; i < n_; ++i)
+            J[i * n_ + i] = 1;
+        return STATUS_OK;
+    }
+
+private:
+    int n_;
+};
+
+struct Case
+{
+    std::string name;
+    Ptr<ImageFormationModel> model;
+    std::vector<Vec3d> X;
+    InputErrors errors;
+};
+
+InputErrors errorsOf(double sigmaP, const Mat& paramCov = Mat())
+{
+    InputErrors e;
+    e.imagePointCov = Mat(1, 1, CV_64F, Scalar(sigmaP * sigmaP));
+    e.paramCov = paramCov;
+    return e;
+}
+
+//! The example calibration uncertainty of samples/data/paper_endoscope_calib_std.yml, diagonal.
+Mat endoscopeCalibrationCov(const ImageFormationModel& endo)
+{
+    const std::vector<String> names = endo.paramNames();
+    Mat cov = Mat::zeros((int)names.size(), (int)names.size(), CV_64F);
+    for (int i = 0; i < (int)names.size(); ++i)
+    {
+        const std::string n = names[i];
+        double sd = 0;
+        if (n == "fx" || n == "fy") sd = 0.91;
+        else if (n == "cx" || n == "cy") sd = 0.5;
+        else if (n == "k1") sd = 1e-3;
+        else if (n == "n_g") sd = 1e-4;
+        else if (n.compare(0, 5, "plane") == 0) sd = n.substr(n.size() - 2) == ".d" ? 1e-3 : 1e-4;
+        cov.at<double>(i, i) = sd * sd;
+    }
+    return cov;
+}
+
+MeasurementUncertainty measure(const Ptr<ErrorPropagator>& prop, const Case& c)
+{
+    const Ptr<Triangulator> tri = Triangulator::create(c.model, c.errors.imagePointCov);
+    const Mat X = Mat((int)c.X.size(), 3, CV_64F, (void*)c.X.data()).clone();
+    return estimateMeasurementUncertainty(prop, tri, SegmentLength::create(), imagePointsOf(*c.model, c.X), c.errors, X);
+}
+
+Ptr<ErrorPropagator> pointSampling(int n, int seed = 20181206)
+{
+    PointSamplingPropagator::Params p;
+    p.numSamples = n;
+    p.seed = seed;
+    return PointSamplingPropagator::create(p);
+}
+
+std::vector<Case> skewedSegments()
+{
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope"), rig = builtinModel("paper-rig");
+    const std::vector<Vec3d> xEndo = {Vec3d(-0.5, 0, 40), Vec3d(0.5, 0, 40)}, zEndo = {Vec3d(0, 0, 39.5), Vec3d(0, 0, 40.5)};
+    const std::vector<Vec3d> xRig = {Vec3d(-5, 0, 3000), Vec3d(5, 0, 3000)};
+    return {{"endoscope 1 mm x-segment at 40 mm", endo, xEndo, errorsOf(0.3)},
+            {"endoscope 1 mm z-segment at 40 mm, calibration error", endo, zEndo,
+             errorsOf(0.3, endoscopeCalibrationCov(*endo))},
+            {"rig 10 mm x-segment at 3 m", rig, xRig, errorsOf(1.0)},
+            {"rig 10 mm x-segment at 3 m, calibration error", rig, xRig, errorsOf(1.0, su_test::rigCalibrationCov(*rig))}};
+}
+
+TEST(StereoUncertainty_PointSampling, skewedSegmentsAgreeWithMonteCarloOnBothSystems)
+{
+    const int n = 10000;  // both methods; the combined standard errors are then 1.4 times one method's
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = n;
+    const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp), ps = pointSampling(n);
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
+    int utOutside = 0;
+    for (const Case& c : skewedSegments())
+    {
+        const MeasurementUncertainty m = measure(mc, c), s = measure(ps, c), u = measure(ut, c);
+        ASSERT_EQ(STATUS_OK, m.status) << c.name;
+        ASSERT_EQ(STATUS_OK, s.status) << c.name;
+        ASSERT_EQ(STATUS_OK, u.status) << c.name;
+        EXPECT_EQ(METHOD_POINT_SAMPLING, s.method);
+        EXPECT_EQ(n, s.numSamples);
+        EXPECT_EQ(0, s.numFailed);
+        EXPECT_GT(m.skewness, 0.5) << c.name << ": a skewed case";
+        const double W = m.interval.width();
+        const double tolMean = 0.02 * m.sigma + kSe * std::hypot(m.stderrMean, s.stderrMean);
+        const double tolSigma = 0.015 * m.sigma + kSe * std::hypot(m.stderrSigma, s.stderrSigma);
+        const double tolLower = 0.02 * W + kSe * std::hypot(m.stderrLower, s.stderrLower);
+        const double tolUpper = 0.02 * W + kSe * std::hypot(m.stderrUpper, s.stderrUpper);
+        EXPECT_NEAR(m.mean, s.mean, tolMean) << c.name;
+        EXPECT_NEAR(m.sigma, s.sigma, tolSigma) << c.name;
+        EXPECT_NEAR(m.interval.lower, s.interval.lower, tolLower) << c.name;
+        EXPECT_NEAR(m.interval.upper, s.interval.upper, tolUpper) << c.name;
+        EXPECT_NEAR(m.skewness, s.skewness, 0.1 * m.skewness + kSe * std::hypot(m.stderrSkewness, s.stderrSkewness))
+            << c.name;
+        EXPECT_LE(s.shortestInterval.width(), s.interval.width() + 1e-12) << c.name;
+        EXPECT_NEAR(m.trueValue, s.trueValue, 1e-9) << c.name;
+        // The tolerances are tight enough to fail the UT (observed sigma +15% .. +51%, lower bound -39% .. -64%).
+        if (std::abs(u.sigma - m.sigma) > tolSigma || std::abs(u.mean - u.sigma * 2.0004 - m.interval.lower) > tolLower)
+            ++utOutside;
+        // The points are near-Gaussian here: the check is small (observed 0.03 .. 0.19).
+        EXPECT_GT(s.pointSkewness, 0.0) << c.name;
+        EXPECT_LT(s.pointSkewness, 0.3) << c.name;
+    }
+    EXPECT_EQ(4, utOutside) << "the UT should be outside the tolerances in every case";
+}
+
+TEST(StereoUncertainty_PointSampling, reportedStandardErrorsAreTheSamplingScatter)
+{
+    // 20 seeds of K = 2000 on the endoscope's x-segment: the scatter of the means matches the reported standard
+    // error sigma / sqrt(K) (the sample standard deviation of 20 values has a relative error of 1/sqrt(38) = 16%:
+    // within 50%, 3 of them).
+    const Case c = skewedSegments()[0];
+    const int K = 2000, R = 20;
+    std::vector<double> means;
+    double se = 0;
+    for (int r = 0; r < R; ++r)
+    {
+        const MeasurementUncertainty s = measure(pointSampling(K, 100 + r), c);
+        ASSERT_EQ(STATUS_OK, s.status);
+        means.push_back(s.mean);
+        se += s.stderrMean / R;
+    }
+    double mu = 0, var = 0;
+    for (double m : means)
+        mu += m / R;
+    for (double m : means)
+        var += (m - mu) * (m - mu) / (R - 1);
+    EXPECT_NEAR(std::sqrt(var), se, 0.5 * se);
+}
+
+TEST(StereoUncertainty_PointSampling, resultsDependOnTheSeedOnlyNotOnTheThreads)
+{
+    const Case c = skewedSegments()[3];  // with calibration error: the points are correlated
+    const int threads = cv::getNumThreads();
+    const MeasurementUncertainty a = measure(pointSampling(5000), c);
+    cv::setNumThreads(1);
+    const MeasurementUncertainty b = measure(pointSampling(5000), c);
+    cv::setNumThreads(threads);
+    const MeasurementUncertainty d = measure(pointSampling(5000, 7), c);
+    ASSERT_EQ(STATUS_OK, a.status);
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.sigma, b.sigma);
+    EXPECT_EQ(a.interval.lower, b.interval.lower);
+    EXPECT_EQ(a.interval.upper, b.interval.upper);
+    EXPECT_NE(a.mean, d.mean);
+}
+
+TEST(StereoUncertainty_PointSampling, pointSkewnessCheckPredictsTheMonteCarloSkewnessOfThePoint)
+{
+    // One endoscope point at 40 mm, sigma_p = 1 px: the depth's skewness along the major axis, from 2*10^4 Monte
+    // Carlo samples (s.e. sqrt(6 / n) = 0.017), against 6 b / sigma of the UT's bias (observed 0.31 and 0.31).
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const InputErrors e = errorsOf(1.0);
+    const Ptr<Triangulator> tri = Triangulator::create(endo, e.imagePointCov);
+    const Mat P = imagePointsOf(*endo, {Vec3d(0, 0, 40)});
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 20000;
+    mp.keepSamples = true;
+    const PointSetUncertainty mc = MonteCarloPropagator::create(mp)->propagatePoints(tri, P, e);
+    ASSERT_EQ(STATUS_OK, mc.status);
+    Mat ev, evec;
+    cv::eigen(mc.covariance, ev, evec);
+    const Mat v = evec.row(0).t(), t = mc.monteCarlo.samples * v;
+    double mu = cv::mean(t)[0], m2 = 0, m3 = 0;
+    for (int i = 0; i < t.rows; ++i)
+    {
+        const double d = t.at<double>(i) - mu;
+        m2 += d * d / t.rows;
+        m3 += d * d * d / t.rows;
+    }
+    const double skew = std::abs(m3 / std::pow(m2, 1.5));
+    const FunctionUncertainty s = pointSampling(1000)->propagateFunction(tri, P, e, Identity(3));
+    ASSERT_EQ(STATUS_OK, s.status);
+    EXPECT_NEAR(skew, s.pointSkewness, 0.05 * skew + kSe * std::sqrt(6.0 / t.rows));
+    EXPECT_GT(s.pointSkewness, 0.25);
+}
+
+TEST(StereoUncertainty_PointSampling, pointsAreTheUnscentedTransformsToSamplingError)
+{
+    const Case c = skewedSegments()[2];
+    const Ptr<Triangulator> tri = Triangulator::create(c.model, c.errors.imagePointCov);
+    const Mat P = imagePointsOf(*c.model, c.X);
+    const PointSetUncertainty ut = UnscentedPropagator::create()->propagatePoints(tri, P, c.errors);
+    const PointSetUncertainty ps = pointSampling(20000)->propagatePoints(tri, P, c.errors);
+    ASSERT_EQ(STATUS_OK, ps.status);
+    EXPECT_EQ(METHOD_POINT_SAMPLING, ps.method);
+    for (int i = 0; i < 6; ++i)
+    {
+        const double sd = std::sqrt(ut.covariance.at<double>(i, i));
+        EXPECT_NEAR(ut.mean.at<double>(i / 3, i % 3), ps.mean.at<double>(i / 3, i % 3), kSe * sd / std::sqrt(20000.0));
+        EXPECT_NEAR(sd, std::sqrt(ps.covariance.at<double>(i, i)), kSe * sd / std::sqrt(2 * 20000.0));
+    }
+}
+
+TEST(StereoUncertainty_PointSampling, negativeUnscentedVarianceIsAStatusNotAClamp)
+{
+    // kappa = -7 with m = 8 random image coordinates: m + lambda = 1, centre weight -7. On the endoscope's skewed
+    // x-segment the weighted variance of r comes out negative: STATUS_NEGATIVE_VARIANCE, not sigma = 0.
+    const Case c = skewedSegments()[0];
+    UnscentedPropagator::Params up;
+    up.kappa = -7;
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create(up);
+    const MeasurementUncertainty u = measure(ut, c);
+    EXPECT_EQ(STATUS_NEGATIVE_VARIANCE, u.status);
+    EXPECT_EQ("negative_variance", measurementStatusName(u.status));
+    // The paper's kappa = 4 on the same segment is fine.
+    EXPECT_EQ(STATUS_OK, measure(UnscentedPropagator::create(), c).status);
+}
+
+TEST(StereoUncertainty_PointSampling, badParametersNameTheField)
+{
+    PointSamplingPropagator::Params p;
+    p.numSamples = 1;
+    EXPECT_THROW(PointSamplingPropagator::create(p), cv::Exception);
+    try
+    {
+        PointSamplingPropagator::create(p);
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string::npos, e.err.find("numSamples")) << e.err;
+    }
+    p = PointSamplingPropagator::Params();
+    p.probability = 1;
+    EXPECT_THROW(PointSamplingPropagator::create(p), cv::Exception);
+    const Ptr<PointSamplingPropagator> ps = PointSamplingPropagator::create();
+    EXPECT_EQ(METHOD_UNSCENTED, ps->getPointPropagator()->method());
+    EXPECT_EQ(20000, ps->getParams().numSamples);
+    EXPECT_EQ(METHOD_POINT_SAMPLING, createErrorPropagator(METHOD_POINT_SAMPLING)->method());
+}
+
+}  // namespace
+}  // namespace opencv_test

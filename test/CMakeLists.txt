@@ -8,6 +8,9 @@ foreach(_script ${_su_e2e})
             ${CMAKE_CURRENT_BINARY_DIR}/${_name}.work)
   set_tests_properties(${_name} PROPERTIES LABELS e2e TIMEOUT 600)
 endforeach()
+# The whole reproduction (Fig. 5-11, with the segments' calibration-error runs): 11 min on the shared 2-core
+# machine under load, a few minutes idle.
+set_tests_properties(e2e_reproduction PROPERTIES TIMEOUT 1800)
 
 # Heap allocations per point on the hot paths: a binary of its own, with a counting global operator new.
 add_executable(test_hot_path_allocations allocations/test_hot_path_allocations.cpp)

@@ -8,7 +8,8 @@ if "$PY" "$ROOT/samples/reproduce/reproduce.py" --tool "$TOOL" --out "$WORK/out"
 else
   fail "reproduce.py: $(tail -5 "$WORK/log.txt")"
 fi
-for f in fig5_point_ellipses fig6_sigma_z fig7_mahalanobis fig8_segment_intervals fig9_segment_histograms fig10_kappa; do
+for f in fig5_point_ellipses fig6_sigma_z fig7_mahalanobis fig8_segment_intervals fig9_segment_histograms fig10_kappa \
+         fig11_point_sampling_errors; do
   [ -s "$WORK/out/$f.png" ] && pass "$f.png" || fail "$f.png missing"
 done
 "$PY" "$ROOT/samples/reproduce/readme_table.py" check "$ROOT/README.md" "$WORK/out/summary.json" >"$WORK/check.txt" 2>&1 \

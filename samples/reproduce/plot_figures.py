@@ -152,6 +152,10 @@ def fig8(src, dst):
             ax.plot(z, col("montecarlo_mean"), "ko", ms=3, label="Monte Carlo E[r]")
             ax.plot(z, col("montecarlo_lower"), "k^", ms=4, label="Monte Carlo 0.9545 percentile bounds")
             ax.plot(z, col("montecarlo_upper"), "kv", ms=4)
+            if "point_sampling_mean" in rows[0]:
+                ax.plot(z, col("point_sampling_mean"), "g-", lw=1, label="point sampling E[r] and percentile bounds")
+                ax.plot(z, col("point_sampling_lower"), "g-", lw=1)
+                ax.plot(z, col("point_sampling_upper"), "g-", lw=1)
             ax.axhline(1.0, color="gray", lw=0.8)
             ax.set_xlabel("z (mm)")
             ax.set_ylabel("segment length r (mm)")
@@ -174,6 +178,13 @@ def fig9(src, dst):
         c = np.array([float(r["count"]) for r in rows])
         ax = axes[n // 2][n % 2]
         ax.bar(lo, c / (c.sum() * (hi - lo)), width=hi - lo, align="edge", alpha=0.6, label="Monte Carlo")
+        ps = os.path.join(src, "fig9_%s_z%g_point_sampling.csv" % (o, z))
+        if have(ps):
+            rp = read(ps)
+            plo = np.array([float(r["lower_edge"]) for r in rp] + [float(rp[-1]["upper_edge"])])
+            pc = np.array([float(r["count"]) for r in rp])
+            dens = pc / (pc.sum() * np.diff(plo))
+            ax.step(plo, np.append(dens, dens[-1]), where="post", color="g", lw=1.2, label="point sampling")
         ax.axvline(1.0, color="k", lw=1, label="true length")
         ax.set_xlabel("estimated length r^ (mm)")
         ax.set_ylabel("probability density")
@@ -210,12 +221,58 @@ def fig10(src, dst):
          "fig10_kappa.png")
 
 
+def fig11(src, dst):
+    """The errors of point sampling, the UT and linearization against Monte Carlo on every segment experiment."""
+    panels = []
+    for o in ("x", "z"):
+        for calib in ("", "_calib"):
+            path = os.path.join(src, "fig8_endoscope_%s%s.csv" % (o, calib))
+            if have(path) and "point_sampling_mean" in read(path)[0]:
+                panels.append(("endoscope %s-segment%s" % (o, ", calibration error" if calib else ""), read(path)))
+    if not panels:
+        return
+    what = (("mean", "(E - E_MC) / sigma_MC"), ("sigma", "sigma / sigma_MC - 1 (%)"),
+            ("lower", "lower bound error (% of MC width)"), ("upper", "upper bound error (% of MC width)"))
+    fig, axes = plt.subplots(len(panels), 4, figsize=(16, 3.2 * len(panels)), squeeze=False)
+    for i, (title, rows) in enumerate(panels):
+        z = np.array([float(r["z"]) for r in rows])
+        col = lambda k: np.array([float(r[k]) for r in rows])
+        mc_m, mc_s, mc_lo, mc_hi = col("montecarlo_mean"), col("montecarlo_sigma"), col("montecarlo_lower"), col("montecarlo_upper")
+        for j, (f, label) in enumerate(what):
+            ax = axes[i][j]
+            for key, name, style in (("linear", "linearization", "b-"), ("unscented", "unscented transform", "r--"),
+                                     ("point_sampling", "point sampling", "g-o")):
+                v = col("%s_%s" % (key, f))
+                if f == "mean":
+                    y = (v - mc_m) / mc_s
+                elif f == "sigma":
+                    y = 100 * (v / mc_s - 1)
+                else:
+                    y = 100 * (v - (mc_lo if f == "lower" else mc_hi)) / (mc_hi - mc_lo)
+                ax.plot(z, y, style, ms=3, label=name)
+            goal = {"mean": 0.05, "sigma": 3, "lower": 5, "upper": 5}[f]
+            ax.axhspan(-goal, goal, color="g", alpha=0.1, label="goal")
+            if f == "mean":
+                se = col("montecarlo_stderr_mean") / mc_s
+                ax.fill_between(z, -2 * se, 2 * se, color="gray", alpha=0.3, label="+-2 MC s.e.")
+            ax.set_title("%s: %s" % (title, label), fontsize=8)
+            ax.set_xlabel("z (mm)")
+            ax.grid(alpha=0.3)
+            if i == 0 and j == 0:
+                ax.legend(fontsize=7)
+    fig.suptitle("Fig. 11 (beyond the paper): errors against Monte Carlo of point sampling, the UT and linearization "
+                 "(1 mm segment, sigma_p = 0.3 px, P = 0.9545)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(os.path.join(dst, "fig11_point_sampling_errors.png"), dpi=90)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     src, dst = sys.argv[1], sys.argv[2]
     os.makedirs(dst, exist_ok=True)
-    for f in (fig5, fig6, fig7, fig8, fig9, fig10):
+    for f in (fig5, fig6, fig7, fig8, fig9, fig10, fig11):
         f(src, dst)
 
 

@@ -119,7 +119,14 @@ def points_experiments(tool, out):
 SEG_SAMPLES = 20000
 ENDO_Z = [10 + 2.5 * i for i in range(13)]
 KAPPAS = [0, 2, 4, 6, 8]
-METHOD_KEYS = ["linear", "unscented", "montecarlo", "interval-linear", "interval-unscented", "ellipsoid"]
+METHOD_KEYS = ["linear", "unscented", "montecarlo", "point-sampling", "interval-linear", "interval-unscented", "ellipsoid"]
+SAMPLED = ("montecarlo", "point-sampling")
+# Calibration error (beyond the paper): the example uncertainties of samples/data (0.1% of the focal lengths,
+# 0.5 px on the principal points, ...; see samples/data/README.md and paper_endoscope_calib_std.yml).
+DATA = os.path.join(HERE, "..", "data")
+CALIB_COV = {"paper-endoscope": ("--calib-cov", os.path.join(DATA, "paper_endoscope_calib_std.yml")),
+             "paper-rig": ("--calib-cov", os.path.join(DATA, "paper_rig.yml"))}
+MOMENT_METHODS = ("--method", "linear,unscented,montecarlo,point-sampling")
 
 
 def segment_points(orientation, z, length):
@@ -156,14 +163,40 @@ def flatten(j, z):
             if f in m:
                 row["%s_%s" % (key, f)] = m[f]
         row[key + "_lower"], row[key + "_upper"] = m["interval"]
-        if k == "montecarlo":
-            row["montecarlo_shortest_lower"], row["montecarlo_shortest_upper"] = m["shortest_interval"]
-            row["montecarlo_stderr_lower"], row["montecarlo_stderr_upper"] = m["stderr_interval"]
-            row["montecarlo_stderr_mean"] = m["stderr_mean"]
-            row["montecarlo_stderr_sigma"] = m["stderr_sigma"]
-            row["montecarlo_skewness"] = m["skewness"]
-            row["montecarlo_stderr_skewness"] = m["stderr_skewness"]
+        if k in SAMPLED:
+            row[key + "_shortest_lower"], row[key + "_shortest_upper"] = m["shortest_interval"]
+            row[key + "_stderr_lower"], row[key + "_stderr_upper"] = m["stderr_interval"]
+            row[key + "_stderr_mean"] = m["stderr_mean"]
+            row[key + "_stderr_sigma"] = m["stderr_sigma"]
+            row[key + "_skewness"] = m["skewness"]
+            row[key + "_stderr_skewness"] = m["stderr_skewness"]
+        if k == "point-sampling":
+            row["point_sampling_point_skewness"] = m["point_skewness"]
     return row
+
+
+def errors_vs_mc(rows, key):
+    """The largest errors of a method against Monte Carlo over rows: |E - E_MC| / sigma_MC, sigma / sigma_MC - 1
+    (min, max), and |bound - MC bound| / MC width (the larger of the two bounds)."""
+    f = lambda r, k: float(r[k])
+    dm = max(abs(f(r, key + "_mean") - f(r, "montecarlo_mean")) / f(r, "montecarlo_sigma") for r in rows)
+    ds = [f(r, key + "_sigma") / f(r, "montecarlo_sigma") - 1 for r in rows]
+    db = max(max(abs(f(r, key + "_lower") - f(r, "montecarlo_lower")), abs(f(r, key + "_upper") - f(r, "montecarlo_upper")))
+             / (f(r, "montecarlo_upper") - f(r, "montecarlo_lower")) for r in rows)
+    return dm, min(ds), max(ds), db
+
+
+def point_sampling_rows(system, what, rows):
+    """One summary row: point sampling, the UT and linearization against Monte Carlo over an experiment's rows."""
+    text = []
+    for key, name in (("point_sampling", "point sampling"), ("unscented", "UT"), ("linear", "linearization")):
+        dm, lo, hi, db = errors_vs_mc(rows, key)
+        text.append("%s |dE| <= %.3f sigma_MC, sigma %+.1f%% .. %+.1f%%, bounds <= %.1f%% of the width" %
+                    (name, dm, 100 * lo, 100 * hi, 100 * db))
+    ps = max(float(r["point_sampling_point_skewness"]) for r in rows)
+    mc = max(float(r["montecarlo_stderr_sigma"]) / float(r["montecarlo_sigma"]) for r in rows)
+    return (system, "(beyond the paper) point sampling vs Monte Carlo, %s" % what,
+            "; ".join(text) + " (MC s.e. of sigma <= %.1f%%; point skewness check <= %.2f)" % (100 * mc, ps))
 
 
 def segments_experiments(tool, out):
@@ -176,10 +209,11 @@ def segments_experiments(tool, out):
             j = measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3)
             rows.append(flatten(j, z))
             if z in (10, 30):
-                h = j["methods"]["montecarlo"]["histogram"]
-                write_rows(os.path.join(out, "fig9_%s_z%g.csv" % (o, z)),
-                           [{"lower_edge": h["edges"][i], "upper_edge": h["edges"][i + 1], "count": h["counts"][i]}
-                            for i in range(len(h["counts"]))])
+                for k, suffix in (("montecarlo", ""), ("point-sampling", "_point_sampling")):
+                    h = j["methods"][k]["histogram"]
+                    write_rows(os.path.join(out, "fig9_%s_z%g%s.csv" % (o, z, suffix)),
+                               [{"lower_edge": h["edges"][i], "upper_edge": h["edges"][i + 1], "count": h["counts"][i]}
+                                for i in range(len(h["counts"]))])
             kr = {"z": z}
             for kappa in KAPPAS:
                 jk = measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3,
@@ -190,7 +224,10 @@ def segments_experiments(tool, out):
             k_rows.append(kr)
         write_rows(os.path.join(out, "fig8_endoscope_%s.csv" % o), rows)
         write_rows(os.path.join(out, "fig10_endoscope_%s.csv" % o), k_rows)
-        res[o] = (rows, k_rows)
+        c_rows = [flatten(measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3, MOMENT_METHODS + CALIB_COV["paper-endoscope"]), z)
+                  for z in ENDO_Z]
+        write_rows(os.path.join(out, "fig8_endoscope_%s_calib.csv" % o), c_rows)
+        res[o] = (rows, k_rows, c_rows)
 
     xr, zr = res["x"][0], res["z"][0]
     f = lambda r, k: float(r[k])
@@ -235,14 +272,19 @@ def segments_experiments(tool, out):
                      for b in ("lower", "upper")) for r in krows) / 1.0
         summary.append(("endoscope", "kappa 0..8: sigma_r changes up to 25%%, bounds < 0.2%% (%s)" % o,
                         "sigma_r changes up to %.0f%%, interval bounds up to %.2f%% of r" % (100 * ds, 100 * db)))
-    # The rig: 10 mm and 100 mm x-segments at 1, 2, 3 m, sigma_p = 1 px (not in the paper).
-    rig_rows = []
+    # The rig: 10 mm and 100 mm x-segments at 1, 2, 3 m, sigma_p = 1 px (not in the paper), without and with
+    # calibration error.
+    rig_rows, rig_calib_rows = [], []
     for length in (10, 100):
         for z in (1000, 2000, 3000):
             r = flatten(measure(tool, out, "paper-rig", "x", z, length, 1.0), z)
             r["length"] = length
             rig_rows.append(r)
+            r = flatten(measure(tool, out, "paper-rig", "x", z, length, 1.0, MOMENT_METHODS + CALIB_COV["paper-rig"]), z)
+            r["length"] = length
+            rig_calib_rows.append(r)
     write_rows(os.path.join(out, "rig_segments.csv"), rig_rows)
+    write_rows(os.path.join(out, "rig_segments_calib.csv"), rig_calib_rows)
     for r in rig_rows:
         summary.append(("rig", "(beyond the paper) %g mm x-segment at z = %g mm" % (f(r, "length"), f(r, "z")),
                         "MC mean %.3f, sigma %.3f, skewness %.2f; sigma_lin/MC %.3f, sigma_UT/MC %.3f; "
@@ -252,6 +294,11 @@ def segments_experiments(tool, out):
                          f(r, "unscented_sigma") / f(r, "montecarlo_sigma"), f(r, "montecarlo_lower"),
                          f(r, "montecarlo_upper"), f(r, "interval_unscented_lower"), f(r, "interval_unscented_upper"),
                          f(r, "ellipsoid_lower"), f(r, "ellipsoid_upper"))))
+    for o in ("x", "z"):
+        summary.append(point_sampling_rows("endoscope", "%s-segment, z = 10 .. 40 mm" % o, res[o][0]))
+        summary.append(point_sampling_rows("endoscope", "%s-segment, with calibration error" % o, res[o][2]))
+    summary.append(point_sampling_rows("rig", "10 and 100 mm x-segments, z = 1 .. 3 m", rig_rows))
+    summary.append(point_sampling_rows("rig", "x-segments, with calibration error", rig_calib_rows))
     os.remove(os.path.join(out, "_measure.json"))
     return summary
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "budget_output.hpp"
 #include "commands.hpp"
 #include "errors_options.hpp"
 #include "table_io.hpp"
@@ -108,6 +109,7 @@ int cmdMeasure(int argc, char** argv)
         {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"}};
     for (const OptionSpec& s : errorOptionSpecs())
         specs.push_back(s);
+    specs.push_back(budgetOptionSpec());
     Options opts("measure",
                  "Predicts the bias, standard deviation and confidence interval of a measurement (a length, an "
                  "area, a distance, an angle) made from triangulated points: the true points are projected into "
@@ -142,6 +144,10 @@ int cmdMeasure(int argc, char** argv)
         withProgress(m, [&] { r.u = prop->estimate(tri, measurement, P, errors, truePoints); });
         results.push_back(r);
     }
+
+    ErrorBudget budget;
+    if (opts.has("budget"))
+        budget = budgetOrFail(tri, truePoints, errors, measurement);
 
     cv::stereo_uncertainty::AtomicFileWriter file(out);
     {
@@ -192,8 +198,12 @@ int cmdMeasure(int argc, char** argv)
             fs << "}";
         }
         fs << "}";
+        if (opts.has("budget"))
+            writeBudget(fs, budget);
         fs.release();
     }
+    if (opts.has("budget") && !opts.str("budget").empty())
+        writeBudgetCsv(opts.str("budget"), budget);
     file.commit();
 
     std::cout << cv::format("%s of %d points on %s: true value %.6g %s, P = %g\n", kind.c_str(), (int)X.size(),
@@ -212,6 +222,8 @@ int cmdMeasure(int argc, char** argv)
             std::cout << cv::format("%-19s %12s %12s %12s   %12.6g %12.6g\n", r.name.c_str(), "", "", "", u.interval.lower,
                                     u.interval.upper);
     }
+    if (opts.has("budget"))
+        printBudget(std::cout, budget);
     return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <limits>
 
+#include "budget_output.hpp"
 #include "commands.hpp"
 #include "errors_options.hpp"
 #include "table_io.hpp"
@@ -46,6 +47,7 @@ int cmdPoint(int argc, char** argv)
          "also write the Monte Carlo estimates x,y,z and their squared Mahalanobis distances d2 (for histograms)"}};
     for (const OptionSpec& s : errorOptionSpecs())
         specs.push_back(s);
+    specs.push_back(budgetOptionSpec());
     Options opts("point",
                  "Predicts the bias and covariance of a triangulated point: the true point is projected into every "
                  "view, then each method (linearization, unscented transform, Monte Carlo) estimates.",
@@ -73,6 +75,10 @@ int cmdPoint(int argc, char** argv)
             throw UsageError(m + ": the estimate failed (" + statusName(u.status) + ")");
         results.emplace_back(m, u);
     }
+
+    ErrorBudget budget;
+    if (opts.has("budget"))
+        budget = budgetOrFail(tri, cv::Mat(cv::Matx13d(X[0], X[1], X[2])), errors, cv::Ptr<Measurement>());
 
     cv::stereo_uncertainty::AtomicFileWriter file(out);
     {
@@ -116,8 +122,12 @@ int cmdPoint(int argc, char** argv)
             fs << "}";
         }
         fs << "}";
+        if (opts.has("budget"))
+            writeBudget(fs, budget);
         fs.release();
     }
+    if (opts.has("budget") && !opts.str("budget").empty())
+        writeBudgetCsv(opts.str("budget"), budget);
     if (opts.has("samples-output"))
     {
         const std::string so = opts.str("samples-output");
@@ -151,6 +161,8 @@ int cmdPoint(int argc, char** argv)
         std::cout << cv::format("%-11s %10.5f %10.5f %10.5f   %9.5f %9.5f %9.5f\n", r.first.c_str(), b[0], b[1], b[2], s[0],
                                 s[1], s[2]);
     }
+    if (opts.has("budget"))
+        printBudget(std::cout, budget);
     return 0;
 }
 

@@ -26,6 +26,7 @@ const Subcommand kSubcommands[] = {
     {"point", su_tool::cmdPoint, "predict the bias and covariance of a triangulated point, by every method"},
     {"measure", su_tool::cmdMeasure, "predict the error and confidence interval of a length, area, distance or angle"},
     {"sweep", su_tool::cmdSweep, "evaluate the methods over a grid of the working volume (one row per cell)"},
+    {"design", su_tool::cmdDesign, "choose a system's design parameters (rig, endoscope) from its predicted error"},
     {"demo", su_tool::cmdDemo, "the main job: project, add noise, triangulate on a built-in system, print errors"},
 };
 

@@ -30,9 +30,9 @@ bool costGradient(const ImageFormationModel& model, int cost, const Mat& W, cons
     return true;
 }
 
-/** dx^/dp (3M x 2NM, block-diagonal) and dx^/dk (3M x numParams; empty without calibration error) at the
-nominal estimate, by the implicit function theorem (see LinearizationPropagator). */
-int linearize(const detail::PointSetProblem& prob, Mat& A, Mat& B)
+}  // namespace
+
+int detail::linearizePointSet(const detail::PointSetProblem& prob, Mat& A, Mat& B)
 {
     const ImageFormationModel& model = prob.model();
     const int N = model.numViews(), M = prob.numPoints(), np = model.numParams();
@@ -141,6 +141,8 @@ int linearize(const detail::PointSetProblem& prob, Mat& A, Mat& B)
     return STATUS_OK;
 }
 
+namespace {
+
 //! g and dg/dy at y (3M values); the status of g (STATUS_OK where it is defined).
 int evaluateWithJacobian(const PointFunction& g, const Mat& y, Mat& value, Mat& J)
 {
@@ -173,7 +175,7 @@ private:
     static void estimate(const detail::PointSetProblem& prob, const PointFunction& g, FunctionUncertainty& u)
     {
         Mat A, B;
-        u.status = linearize(prob, A, B);
+        u.status = detail::linearizePointSet(prob, A, B);
         if (u.status != STATUS_OK)
             return;
         // Eq. (8)-(10) for the stacked points, then eq. (11) through g: first order throughout.

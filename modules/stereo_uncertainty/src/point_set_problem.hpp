@@ -115,6 +115,11 @@ private:
 SplitMix64 mix of (seed, row) (non-negative, as Params::seed is an int). */
 int monteCarloRowSeed(int seed, int row);
 
+/** dx^/dp (3M x 2NM, block-diagonal) and dx^/dk (3M x numParams; empty without calibration error) at the
+nominal estimate, by the implicit function theorem (LinearizationPropagator, eq. (8)-(10)); also the error
+budget's sensitivities. Returns a #Status. */
+int linearizePointSet(const PointSetProblem& problem, Mat& A, Mat& B);
+
 //! Throws StsOutOfRange naming options.probability unless it is 0 (the propagator's own) or in (0, 1).
 void checkPropagationOptions(const PropagationOptions& options);
 

@@ -10,6 +10,8 @@
 #include "opencv2/stereo_uncertainty/measurements.hpp"
 #include "opencv2/stereo_uncertainty/io.hpp"
 #include "opencv2/stereo_uncertainty/utility.hpp"
+#include "opencv2/stereo_uncertainty/budget.hpp"
+#include "opencv2/stereo_uncertainty/design.hpp"
 
 /**
 @defgroup stereo_uncertainty Error estimation for stereoscopic measuring systems
@@ -49,6 +51,8 @@ model).
     @defgroup stereo_uncertainty_measurements Geometric measurements and their confidence intervals
     @defgroup stereo_uncertainty_io Calibration files
     @defgroup stereo_uncertainty_utility Utilities: distribution quantiles, interval arithmetic, atomic file writes
+    @defgroup stereo_uncertainty_budget Error budget: which input makes the error
+    @defgroup stereo_uncertainty_design Design mode: choose a system's parameters from its predicted error
 @}
 */
 

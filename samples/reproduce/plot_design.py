@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Pictures of a design study (PNG) from the CSV files of `stereo_uncertainty design` and `point --budget`.
 
-  python3 samples/reproduce/plot_design.py maps MAPS.csv OUT.png [TITLE]
+  /usr/bin/python3 samples/reproduce/plot_design.py maps MAPS.csv OUT.png [TITLE]
       the criterion's quantity over the working volume, start and optimized design side by side: for every
       (x, z) of the volume the largest value over y (the --maps-output of `design`: x,y,z,start,optimized);
-  python3 samples/reproduce/plot_design.py budget BUDGET.csv OUT.png [OUTPUT] [TITLE]
+  /usr/bin/python3 samples/reproduce/plot_design.py budget BUDGET.csv OUT.png [OUTPUT] [TITLE]
       the error budget as a bar chart: each input group's share of the variance of OUTPUT (default z, or the
       measurement) (the CSV of `point --budget FILE.csv` / `measure --budget FILE.csv`).
 

@@ -87,6 +87,39 @@ std::vector<String> specUnits(const VariableSpec (&specs)[n])
     return s;
 }
 
+/** What every parametric design shares: its variables (names, units, which are continuous, the values, a copy
+with other values), from the design's VariableSpec table and its Params <-> vector conversion. */
+template <class Interface, size_t n>
+class ParametricDesign : public Interface
+{
+public:
+    std::vector<String> variableNames() const CV_OVERRIDE { return specNames(specs_); }
+    std::vector<String> variableUnits() const CV_OVERRIDE { return specUnits(specs_); }
+    //! Whole pixels may be set, not varied.
+    bool isContinuous(int index) const CV_OVERRIDE
+    {
+        CV_Assert(0 <= index && index < (int)n);
+        return specs_[index].domain != VariableSpec::PIXELS;
+    }
+    void getVariables(OutputArray values) const CV_OVERRIDE { Mat(toVector(), true).copyTo(values); }
+    Ptr<SystemDesign> withVariables(InputArray values) const CV_OVERRIDE
+    {
+        return withVector(checkedVariables(owner_, specs_, values));
+    }
+
+protected:
+    ParametricDesign(const char* owner, const VariableSpec (&specs)[n]) : owner_(owner), specs_(specs) {}
+    //! Checks the design's own variables (throws naming the variable).
+    void checkOwnVariables() const { checkedVariables(owner_, specs_, toVector()); }
+    //! The variables of this design, in specs_ order.
+    virtual std::vector<double> toVector() const = 0;
+    //! This design with the (checked) variables v.
+    virtual Ptr<SystemDesign> withVector(const std::vector<double>& v) const = 0;
+
+    const char* owner_;
+    const VariableSpec (&specs_)[n];
+};
+
 void checkLimit(const char* owner, const char* field, double v)
 {
     if (!(std::isfinite(v) && v >= 0))
@@ -101,31 +134,23 @@ const VariableSpec kRigVariables[] = {
     {"image_width", "px", VariableSpec::PIXELS},     {"image_height", "px", VariableSpec::PIXELS},
     {"k1", "1", VariableSpec::ANY},                  {"k2", "1", VariableSpec::ANY},
     {"k3", "1", VariableSpec::ANY}};
-enum { RIG_IMAGE_WIDTH = 4, RIG_IMAGE_HEIGHT = 5 };
-
-std::vector<double> rigVector(const RigDesign::Params& p)
-{
-    return {p.baseline, p.toeIn, p.focalLength, p.pixelPitch, (double)p.imageSize.width, (double)p.imageSize.height,
-            p.k1, p.k2, p.k3};
-}
-
-class RigDesignImpl CV_FINAL : public RigDesign
+class RigDesignImpl CV_FINAL : public ParametricDesign<RigDesign, sizeof(kRigVariables) / sizeof(kRigVariables[0])>
 {
 public:
-    explicit RigDesignImpl(const Params& p) : p_(p)
+    explicit RigDesignImpl(const Params& p) : ParametricDesign("RigDesign", kRigVariables), p_(p)
     {
-        checkedVariables("RigDesign", kRigVariables, rigVector(p));
+        checkOwnVariables();
         checkLimit("RigDesign", "housingWidth", p.housingWidth);
         checkLimit("RigDesign", "maxWidth", p.maxWidth);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.RigDesign"; }
-    std::vector<String> variableNames() const CV_OVERRIDE { return specNames(kRigVariables); }
-    std::vector<String> variableUnits() const CV_OVERRIDE { return specUnits(kRigVariables); }
-    bool isContinuous(int index) const CV_OVERRIDE { return index != RIG_IMAGE_WIDTH && index != RIG_IMAGE_HEIGHT; }
-    void getVariables(OutputArray values) const CV_OVERRIDE { Mat(rigVector(p_), true).copyTo(values); }
-    Ptr<SystemDesign> withVariables(InputArray values) const CV_OVERRIDE
+    std::vector<double> toVector() const CV_OVERRIDE
     {
-        const std::vector<double> v = checkedVariables("RigDesign", kRigVariables, values);
+        return {p_.baseline, p_.toeIn, p_.focalLength, p_.pixelPitch, (double)p_.imageSize.width,
+                (double)p_.imageSize.height, p_.k1, p_.k2, p_.k3};
+    }
+    Ptr<SystemDesign> withVector(const std::vector<double>& v) const CV_OVERRIDE
+    {
         Params p = p_;
         p.baseline = v[0];
         p.toeIn = v[1];
@@ -167,30 +192,23 @@ const VariableSpec kEndoscopeVariables[] = {
     {"focal_length", "mm", VariableSpec::POSITIVE},        {"pixel_pitch", "mm", VariableSpec::POSITIVE},
     {"image_width", "px", VariableSpec::PIXELS},           {"image_height", "px", VariableSpec::PIXELS},
     {"k1", "1", VariableSpec::ANY},                        {"k2", "1", VariableSpec::ANY}};
-enum { ENDO_IMAGE_WIDTH = 6, ENDO_IMAGE_HEIGHT = 7 };
-
-std::vector<double> endoscopeVector(const EndoscopeDesign::Params& p)
-{
-    return {p.prismAngle, p.glassIndex, p.plane1Z, p.ridgeZ, p.focalLength, p.pixelPitch, (double)p.imageSize.width,
-            (double)p.imageSize.height, p.k1, p.k2};
-}
-
-class EndoscopeDesignImpl CV_FINAL : public EndoscopeDesign
+class EndoscopeDesignImpl CV_FINAL
+    : public ParametricDesign<EndoscopeDesign, sizeof(kEndoscopeVariables) / sizeof(kEndoscopeVariables[0])>
 {
 public:
-    explicit EndoscopeDesignImpl(const Params& p) : p_(p)
+    explicit EndoscopeDesignImpl(const Params& p) : ParametricDesign("EndoscopeDesign", kEndoscopeVariables), p_(p)
     {
-        checkedVariables("EndoscopeDesign", kEndoscopeVariables, endoscopeVector(p));
+        checkOwnVariables();
         checkLimit("EndoscopeDesign", "maxDiameter", p.maxDiameter);
     }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.EndoscopeDesign"; }
-    std::vector<String> variableNames() const CV_OVERRIDE { return specNames(kEndoscopeVariables); }
-    std::vector<String> variableUnits() const CV_OVERRIDE { return specUnits(kEndoscopeVariables); }
-    bool isContinuous(int index) const CV_OVERRIDE { return index != ENDO_IMAGE_WIDTH && index != ENDO_IMAGE_HEIGHT; }
-    void getVariables(OutputArray values) const CV_OVERRIDE { Mat(endoscopeVector(p_), true).copyTo(values); }
-    Ptr<SystemDesign> withVariables(InputArray values) const CV_OVERRIDE
+    std::vector<double> toVector() const CV_OVERRIDE
     {
-        const std::vector<double> v = checkedVariables("EndoscopeDesign", kEndoscopeVariables, values);
+        return {p_.prismAngle, p_.glassIndex, p_.plane1Z, p_.ridgeZ, p_.focalLength, p_.pixelPitch,
+                (double)p_.imageSize.width, (double)p_.imageSize.height, p_.k1, p_.k2};
+    }
+    Ptr<SystemDesign> withVector(const std::vector<double>& v) const CV_OVERRIDE
+    {
         Params p = p_;
         p.prismAngle = v[0];
         p.glassIndex = v[1];

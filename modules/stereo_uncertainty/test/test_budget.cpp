@@ -69,14 +69,8 @@ TEST(StereoUncertainty_ErrorBudget, rigSharesSumToTheLinearizedVarianceAndRemovi
                                               "view0.pose", "view1.intrinsics", "view1.distortion", "view1.pose"};
     ASSERT_EQ(b.groups, expected);
 
-    cv::Mat p(1, 4, CV_64F);
-    for (int view = 0; view < 2; ++view)
-    {
-        Vec2d q;
-        ASSERT_EQ(rig->projectPoint(view, X, q), STATUS_OK);
-        p.at<double>(2 * view) = q[0];
-        p.at<double>(2 * view + 1) = q[1];
-    }
+    const cv::Mat p = su_test::imagePointsInEveryView(*rig, cv::Mat(Matx13d(X[0], X[1], X[2])));
+    ASSERT_FALSE(p.empty());
     const Ptr<LinearizationPropagator> lin = LinearizationPropagator::create();
     const PointUncertainty full = lin->propagatePoint(tri, p, errors, X);
     ASSERT_EQ(full.status, STATUS_OK);
@@ -126,14 +120,9 @@ TEST(StereoUncertainty_ErrorBudget, sensitivitiesAreDerivativesInMrcalUnits)
     errors.paramCov = su_test::rigCalibrationCov(*rig);
     const ErrorBudget b = computeErrorBudget(tri, Matx13d(X[0], X[1], X[2]), errors);
     ASSERT_EQ(b.status, STATUS_OK);
-    cv::Mat p(4, 1, CV_64F), k;
-    for (int view = 0; view < 2; ++view)
-    {
-        Vec2d q;
-        ASSERT_EQ(rig->projectPoint(view, X, q), STATUS_OK);
-        p.at<double>(2 * view) = q[0];
-        p.at<double>(2 * view + 1) = q[1];
-    }
+    const cv::Mat p = su_test::imagePointsInEveryView(*rig, cv::Mat(Matx13d(X[0], X[1], X[2]))).reshape(1, 4);
+    ASSERT_FALSE(p.empty());
+    cv::Mat k;
     rig->getParams(k);
     // The triangulated point differentiated numerically in each input, in the budget's units, with steps of
     // 1e-3 of the unit (px, mrad, mm, 1). T is solved to ~1e-12 relative, so the rounding part of a quotient
@@ -221,15 +210,8 @@ TEST(StereoUncertainty_ErrorBudget, endoscopeMeasurementBudgetSumsToTheMeasureme
                                               "lens_from_world"};
     ASSERT_EQ(b.groups, expected);
 
-    cv::Mat P(2, 4, CV_64F);
-    for (int j = 0; j < 2; ++j)
-        for (int view = 0; view < 2; ++view)
-        {
-            Vec2d q;
-            ASSERT_EQ(endo->projectPoint(view, Vec3d(ends.ptr<double>(j)), q), STATUS_OK);
-            P.at<double>(j, 2 * view) = q[0];
-            P.at<double>(j, 2 * view + 1) = q[1];
-        }
+    const cv::Mat P = su_test::imagePointsInEveryView(*endo, ends);
+    ASSERT_FALSE(P.empty());
     const Ptr<MeasurementPropagator> mp = MeasurementPropagator::create(LinearizationPropagator::create());
     const MeasurementUncertainty full = mp->estimate(tri, length, P, errors, ends);
     ASSERT_EQ(full.status, STATUS_OK);

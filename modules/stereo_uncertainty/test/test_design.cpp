@@ -130,14 +130,8 @@ TEST(StereoUncertainty_Design, criterionIsTheStatisticOfThePropagatorsPointResul
     for (int j = 0; j < p.volumePoints.rows; ++j)
     {
         const Vec3d X(p.volumePoints.ptr<double>(j));
-        cv::Mat q(1, 4, CV_64F);
-        for (int view = 0; view < 2; ++view)
-        {
-            Vec2d u;
-            ASSERT_EQ(model->projectPoint(view, X, u), STATUS_OK);
-            q.at<double>(2 * view) = u[0];
-            q.at<double>(2 * view + 1) = u[1];
-        }
+        const cv::Mat q = su_test::imagePointsInEveryView(*model, p.volumePoints.row(j));
+        ASSERT_FALSE(q.empty());
         const PointUncertainty u = lin->propagatePoint(tri, q, p.errors, X);
         ASSERT_EQ(u.status, STATUS_OK);
         sz.push_back(std::sqrt(u.covariance(2, 2)));
@@ -177,15 +171,8 @@ TEST(StereoUncertainty_Design, segmentCriterionIsTheMeasurementInterval)
     ASSERT_EQ(e.violations, DESIGN_FEASIBLE) << e.reason;
     const Ptr<ImageFormationModel> model = p.start->createModel();
     const cv::Mat ends = (cv::Mat_<double>(2, 3) << 0.5, 0, 19.5, 0.5, 0, 20.5);
-    cv::Mat P(2, 4, CV_64F);
-    for (int j = 0; j < 2; ++j)
-        for (int view = 0; view < 2; ++view)
-        {
-            Vec2d u;
-            ASSERT_EQ(model->projectPoint(view, Vec3d(ends.ptr<double>(j)), u), STATUS_OK);
-            P.at<double>(j, 2 * view) = u[0];
-            P.at<double>(j, 2 * view + 1) = u[1];
-        }
+    const cv::Mat P = su_test::imagePointsInEveryView(*model, ends);
+    ASSERT_FALSE(P.empty());
     const MeasurementUncertainty u = MeasurementPropagator::create(LinearizationPropagator::create())
         ->estimate(Triangulator::create(model, p.errors.imagePointCov), SegmentLength::create(), P, p.errors, ends);
     ASSERT_EQ(u.status, STATUS_OK);

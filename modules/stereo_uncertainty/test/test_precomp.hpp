@@ -110,6 +110,24 @@ inline cv::Mat imagePointsOf(const cv::stereo_uncertainty::ImageFormationModel& 
     return P;
 }
 
+/** The true image points of world points X (M x 3 CV_64F, mm) in every view of a model: M x 2N CV_64F (u0, v0,
+u1, v1, ...), as the design-stage experiments use them. Empty when a view does not see a point. */
+inline cv::Mat imagePointsInEveryView(const cv::stereo_uncertainty::ImageFormationModel& model, const cv::Mat& X)
+{
+    const int N = model.numViews();
+    cv::Mat P(X.rows, 2 * N, CV_64F);
+    for (int j = 0; j < X.rows; ++j)
+        for (int view = 0; view < N; ++view)
+        {
+            cv::Vec2d q;
+            if (model.projectPoint(view, cv::Vec3d(X.ptr<double>(j)), q) != cv::stereo_uncertainty::STATUS_OK)
+                return cv::Mat();
+            P.at<double>(j, 2 * view) = q[0];
+            P.at<double>(j, 2 * view + 1) = q[1];
+        }
+    return P;
+}
+
 /** A realistic calibration covariance Sigma_k of a two-view PinholeRigModel (the issue's example): standard
 deviations of 0.1% on the focal lengths, 0.5 px on the principal points, 1e-3 on k1, and 0.1 mrad on the
 rotation and 0.1 mm on the translation of camera 2 (view 0's pose is the world frame); diagonal. */

@@ -23,7 +23,7 @@ if(SU_WERROR)
   list(APPEND SU_WARNING_FLAGS -Werror)
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Boost.Math (header-only, Debian libboost-math-dev): chi-squared and normal distributions.
 find_package(Boost 1.71 REQUIRED)

@@ -10,7 +10,8 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make pkg-config libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev libboost-math-dev
-          python3 python3-numpy python3-matplotlib doxygen texlive-binaries libjs-mathjax)
+          python3 python3-numpy python3-matplotlib doxygen texlive-binaries libjs-mathjax
+          opencv-doc)
 
 install_dependencies() {
   local missing=()

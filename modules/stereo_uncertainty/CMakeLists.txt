@@ -15,7 +15,7 @@ if(COMMAND ocv_define_module)
     set(BUILD_PERF_TESTS OFF)
   endif()
   # In OpenCV's initial pass ocv_define_module only registers the module and returns from this file.
-  ocv_define_module(stereo_uncertainty opencv_core opencv_calib3d WRAP python)
+  ocv_define_module(stereo_uncertainty opencv_core opencv_imgproc opencv_calib3d WRAP python)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   get_target_property(_su_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
   find_package(Boost 1.71 REQUIRED)  # Boost.Math, header-only

@@ -20,6 +20,8 @@ int cmdPoint(int argc, char** argv);
 int cmdMeasure(int argc, char** argv);
 int cmdSweep(int argc, char** argv);
 int cmdDesign(int argc, char** argv);
+int cmdCorners(int argc, char** argv);
+int cmdCalibrate(int argc, char** argv);
 
 //! The stacked image points (1 x 2N) of a world point; throws UsageError naming `what` when a view does not see it.
 cv::Mat imagePointsOrFail(const cv::stereo_uncertainty::ImageFormationModel& model, const cv::Vec3d& X,

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <iostream>
 
+#include "opencv2/core/utils/logger.hpp"
+
 #include "commands.hpp"
 #include "options.hpp"
 
@@ -27,6 +29,8 @@ const Subcommand kSubcommands[] = {
     {"measure", su_tool::cmdMeasure, "predict the error and confidence interval of a length, area, distance or angle"},
     {"sweep", su_tool::cmdSweep, "evaluate the methods over a grid of the working volume (one row per cell)"},
     {"design", su_tool::cmdDesign, "choose a system's design parameters (rig, endoscope) from its predicted error"},
+    {"corners", su_tool::cmdCorners, "find the chessboard corners of every stereo pair of an image list"},
+    {"calibrate", su_tool::cmdCalibrate, "calibrate a rig from chessboard pairs, with its full calibration covariance"},
     {"demo", su_tool::cmdDemo, "the main job: project, add noise, triangulate on a built-in system, print errors"},
 };
 
@@ -43,6 +47,9 @@ void usage(std::ostream& os)
 
 int main(int argc, char** argv)
 {
+    // OpenCV's own log lines (imread's and FileStorage's warnings on a missing file) would break the one-line
+    // error contract: every failure is reported by the tool's own message.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     if (argc < 2)
     {
         usage(std::cerr);

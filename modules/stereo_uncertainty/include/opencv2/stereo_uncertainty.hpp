@@ -12,6 +12,7 @@
 #include "opencv2/stereo_uncertainty/utility.hpp"
 #include "opencv2/stereo_uncertainty/budget.hpp"
 #include "opencv2/stereo_uncertainty/design.hpp"
+#include "opencv2/stereo_uncertainty/calibration.hpp"
 
 /**
 @defgroup stereo_uncertainty Error estimation for stereoscopic measuring systems
@@ -53,6 +54,7 @@ model).
     @defgroup stereo_uncertainty_utility Utilities: distribution quantiles, interval arithmetic, atomic file writes
     @defgroup stereo_uncertainty_budget Error budget: which input makes the error
     @defgroup stereo_uncertainty_design Design mode: choose a system's parameters from its predicted error
+    @defgroup stereo_uncertainty_calibration Calibrating a rig with its covariance
 @}
 */
 

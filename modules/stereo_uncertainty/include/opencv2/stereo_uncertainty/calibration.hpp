@@ -81,9 +81,9 @@ struct CV_EXPORTS_W_SIMPLE StereoRigCalibration
     about 0 for independent image noise; clearly positive when the board itself is not the model's plane. */
     CV_PROP_RW double leftRightCorrelation;
     //! Board pose of each view in camera 1's frame: x_cam1 = R(rvecs[i]) X_board + tvecs[i].
-    CV_PROP_RW std::vector<Vec3d> rvecs;
+    std::vector<Vec3d> rvecs;  // not wrapped: the Python generator has no vector_Vec3d
     //! See rvecs; the unit of objectPoints.
-    CV_PROP_RW std::vector<Vec3d> tvecs;
+    std::vector<Vec3d> tvecs;
     /** Per view, RMS reprojection error in camera 1 and camera 2 over the observations used (N x 2 CV_64F, px),
     as cv::stereoCalibrate's perViewErrors. */
     CV_PROP_RW Mat perViewErrors;
@@ -188,7 +188,7 @@ k in the rig's paramNames() order.
 @throws cv::Exception naming the argument for mismatched sizes, or (StsBadArg) when a board point is behind a
 camera.
  */
-CV_EXPORTS_W void computeStereoReprojectionResiduals(const Ptr<PinholeRigModel>& rig, InputArrayOfArrays objectPoints,
+CV_EXPORTS void computeStereoReprojectionResiduals(const Ptr<PinholeRigModel>& rig, InputArrayOfArrays objectPoints,
                                                      InputArrayOfArrays imagePoints1, InputArrayOfArrays imagePoints2,
                                                      const std::vector<Vec3d>& rvecs, const std::vector<Vec3d>& tvecs,
                                                      OutputArray residuals, OutputArray jacobian = noArray());

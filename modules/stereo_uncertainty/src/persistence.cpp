@@ -145,6 +145,14 @@ void checkMap(const String& file, const FileNode& n, const String& name, const S
         wrongNode(file, n, name, expected);
 }
 
+void saveAtRoot(const Algorithm& a, const String& filename)
+{
+    FileStorage fs(filename, FileStorage::WRITE);
+    if (!fs.isOpened())
+        CV_Error(Error::StsError, format("%s: cannot open the file for writing", filename.c_str()));
+    a.write(fs);
+}
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -72,6 +72,10 @@ int readPositiveInt(const String& file, const FileNode& n, const String& name);
 //! A map node; `expected` says what it holds ("a map (normal, d)").
 void checkMap(const String& file, const FileNode& n, const String& name, const String& expected);
 
+/** Algorithm::save() for the module's models: writes a.write() at the root of the file (the module's format).
+The default save() nests it under getDefaultName(), which FileStorage rejects as a key (it contains a '.'). */
+void saveAtRoot(const Algorithm& a, const String& filename);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -816,15 +816,8 @@ public:
         fs << "]";
     }
 
-    /** Writes the module's format at the root of the file. Algorithm::save() would nest it under
-    getDefaultName(), which FileStorage rejects as a key (it contains a '.'). */
-    void save(const String& filename) const CV_OVERRIDE
-    {
-        FileStorage fs(filename, FileStorage::WRITE);
-        if (!fs.isOpened())
-            CV_Error(Error::StsError, format("%s: cannot open the file for writing", filename.c_str()));
-        write(fs);
-    }
+    //! The module's format at the root of the file (see detail::saveAtRoot).
+    void save(const String& filename) const CV_OVERRIDE { detail::saveAtRoot(*this, filename); }
 
     void read(const FileNode& fn) CV_OVERRIDE
     {

@@ -11,6 +11,7 @@
 
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "in_place_params.hpp"
+#include "persistence.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -129,6 +130,8 @@ public:
     // ---- Algorithm ----
     void write(FileStorage& fs) const CV_OVERRIDE;
     void read(const FileNode& fn) CV_OVERRIDE;
+    //! The module's format at the root of the file (see detail::saveAtRoot).
+    void save(const String& filename) const CV_OVERRIDE { detail::saveAtRoot(*this, filename); }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.PrismModel"; }
 
 private:

@@ -856,5 +856,30 @@ TEST(StereoUncertainty_PrismModel, calibrationFiles)
     EXPECT_EQ(0, cv::norm(cov, r.paramCovariance, NORM_INF));
 }
 
+// Algorithm::save() writes the model under getDefaultName(), "StereoUncertainty.PrismModel", which
+// cv::FileStorage refuses as a key ("Key names may only contain alphanumeric characters"): save() is wrapped
+// for Python, so it must write the module's format at the root, in every format, and readCalibration() must
+// read it back.
+TEST(StereoUncertainty_PrismModel, saveWritesTheModuleFormatAtTheRoot)
+{
+    for (const char* ext : {".yml", ".xml", ".json"})
+    {
+        const Ptr<PrismModel> m = PrismModel::create(perturbedGeometry());
+        const std::string file = cv::tempfile(ext);
+        ASSERT_NO_THROW(m->save(file)) << ext;
+        const Calibration back = readCalibration(file);
+        std::remove(file.c_str());
+        const Ptr<PrismModel> r = back.model.dynamicCast<PrismModel>();
+        ASSERT_FALSE(r.empty()) << ext;
+        expectSameGeometry(perturbedGeometry(), r->getGeometry());
+    }
+    const std::string file = cv::tempfile(".yml");
+    ASSERT_NO_THROW(builtinModel("paper-endoscope")->save(file));
+    FileStorage fs(file, FileStorage::READ);
+    EXPECT_EQ((String)fs["model"], "prism");
+    fs.release();
+    std::remove(file.c_str());
+}
+
 }  // namespace
 }  // namespace opencv_test

@@ -59,31 +59,52 @@ Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
                                           definite ? "definite" : "semi-definite", n, n, describeMat(m).c_str()));
     Mat c;
     m.convertTo(c, CV_64F);
-    double scale = 0;
+    const char* kind = definite ? "definite" : "semi-definite";
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
-        {
-            const double a = c.at<double>(i, j);
-            if (!std::isfinite(a))
-                CV_Error(Error::StsBadArg, format("%s must be finite, entry (%d,%d) is %g", what, i, j, a));
-            scale = std::max(scale, std::abs(a));
-        }
+            if (!std::isfinite(c.at<double>(i, j)))
+                CV_Error(Error::StsBadArg, format("%s must be finite, entry (%d,%d) is %g", what, i, j, c.at<double>(i, j)));
+    // Scale-invariant: the entries may mix units (px^2, rad^2, mm^2), so no tolerance is relative to max|A|.
+    // The diagonal must be >= 0 (> 0 if definite); symmetry is relative to sqrt(a_ii a_jj); then the
+    // correlation matrix D^-1/2 A D^-1/2 of the entries with a positive variance must be positive
+    // (semi-)definite, and an entry whose variance is zero must be uncorrelated with every other.
+    std::vector<int> active;
+    for (int i = 0; i < n; ++i)
+    {
+        const double d = c.at<double>(i, i);
+        if (definite ? !(d > 0) : !(d >= 0))
+            CV_Error(Error::StsBadArg, format("%s must be positive %s, its diagonal entry (%d,%d) is %g", what, kind,
+                                              i, i, d));
+        if (d > 0)
+            active.push_back(i);
+    }
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j)
-            if (std::abs(c.at<double>(i, j) - c.at<double>(j, i)) > 1e-9 * scale)
+        {
+            const double sij = std::sqrt(c.at<double>(i, i)) * std::sqrt(c.at<double>(j, j));
+            const double a = c.at<double>(i, j), b = c.at<double>(j, i);
+            if (std::abs(a - b) > 1e-9 * sij)
                 CV_Error(Error::StsBadArg, format("%s must be symmetric, entries (%d,%d)=%g and (%d,%d)=%g differ", what,
-                                                  i, j, c.at<double>(i, j), j, i, c.at<double>(j, i)));
+                                                  i, j, a, j, i, b));
+            if (sij == 0 && a != 0)
+                CV_Error(Error::StsBadArg, format("%s must be positive %s, entry (%d,%d)=%g is nonzero although the "
+                                                  "variance of entry %d is zero", what, kind, i, j, a,
+                                                  c.at<double>(i, i) == 0 ? i : j));
+        }
     Mat sym = 0.5 * (c + c.t());
-    Eigen::MatrixXd e(n, n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            e(i, j) = sym.at<double>(i, j);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(e, Eigen::EigenvaluesOnly);
-    const double minEig = n > 0 ? es.eigenvalues()(0) : 0.0;
-    const double tol = 1e-12 * std::max(scale, std::numeric_limits<double>::min());
-    if (definite ? !(minEig > tol) : !(minEig >= -tol * n))
-        CV_Error(Error::StsBadArg, format("%s must be positive %s, its smallest eigenvalue is %g", what,
-                                          definite ? "definite" : "semi-definite", minEig));
+    const int na = (int)active.size();
+    Eigen::MatrixXd corr(na, na);
+    for (int a = 0; a < na; ++a)
+        for (int b = 0; b < na; ++b)
+            corr(a, b) = sym.at<double>(active[a], active[b]) /
+                         (std::sqrt(sym.at<double>(active[a], active[a])) * std::sqrt(sym.at<double>(active[b], active[b])));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(corr, Eigen::EigenvaluesOnly);
+    const double minEig = na > 0 ? es.eigenvalues()(0) : 0.0;
+    // The eigenvalues of a correlation matrix lie in [0, na]; rounding moves them by a few ulps of na.
+    const double tol = 1e-12 * std::max(na, 1);
+    if (definite ? !(minEig > tol) : !(minEig >= -tol))
+        CV_Error(Error::StsBadArg, format("%s must be positive %s, the smallest eigenvalue of its correlation matrix "
+                                          "is %g", what, kind, minEig));
     return sym;
 }
 

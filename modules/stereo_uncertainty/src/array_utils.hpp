@@ -23,8 +23,9 @@ Mat toPointMatrix(InputArray points, int dims, const char* what);
 naming `what` when it is not a vector. */
 Mat toColumnVector(InputArray v, const char* what);
 
-/** Checks that A is an n x n finite symmetric (to 1e-9 relative) positive semi-definite matrix (positive
-definite if `definite`), converting it to CV_64F. Throws StsBadArg naming `what`, the expectation and what was
+/** Checks that A is an n x n finite symmetric positive semi-definite matrix (positive definite if `definite`),
+converting it to CV_64F. Scale-invariant (entries may mix px^2, rad^2, mm^2): a diagonal >= 0 (> 0), symmetry
+to 1e-9 of sqrt(a_ii a_jj), and a correlation matrix whose smallest eigenvalue is >= -1e-12 n (> 1e-12 n). Throws StsBadArg naming `what`, the expectation and what was
 received. */
 Mat checkCovariance(InputArray A, int n, const char* what, bool definite);
 

@@ -15,6 +15,9 @@ namespace stereo_uncertainty {
 
 namespace {
 
+//! The smallest reciprocal condition number of the normal matrix H accepted by linearize().
+const double kMinRcond = 1e-12;
+
 //! Phi = Rx^T r at x for image points p and a model: the half-gradient of the cost. False where undefined.
 bool costGradient(const ImageFormationModel& model, int cost, const Mat& W, const double* p, const Vec3d& x,
                   Vec3d& phi)
@@ -127,9 +130,15 @@ int detail::linearizePointSet(const detail::PointSetProblem& prob, Mat& A, Mat& 
                 }
             }
         }
+        // H must be numerically positive definite: a pseudo-inverse of an (almost) singular H would give a
+        // covariance that is wrong in the unresolved direction, with status ok. kMinRcond leaves ~4 of 16 digits.
+        Mat w;
+        SVD::compute(H, w, SVD::NO_UV);
+        if (!(w.at<double>(2) > kMinRcond * w.at<double>(0)))
+            return STATUS_ILL_CONDITIONED;
         Mat Hinv;
-        if (invert(H, Hinv, DECOMP_CHOLESKY) == 0 && invert(H, Hinv, DECOMP_SVD) == 0)
-            return STATUS_PARALLEL_RAYS;
+        if (invert(H, Hinv, DECOMP_CHOLESKY) == 0)
+            return STATUS_ILL_CONDITIONED;  // not positive definite: x^ is no proper minimum of the cost
         Mat Aj = -Hinv * Phip;
         Aj.copyTo(A(Rect(n2 * j, 3 * j, n2, 3)));
         if (hasK)

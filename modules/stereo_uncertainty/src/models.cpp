@@ -23,6 +23,8 @@ String statusName(int status)
     case STATUS_INVALID_INPUT: return "invalid_input";
     case STATUS_DISTORTION_FOLD: return "distortion_fold";
     case STATUS_NEGATIVE_VARIANCE: return "negative_variance";
+    case STATUS_INVALID_CALIBRATION: return "invalid_calibration";
+    case STATUS_ILL_CONDITIONED: return "ill_conditioned";
     default: return "unknown";
     }
 }

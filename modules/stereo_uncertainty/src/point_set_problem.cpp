@@ -154,7 +154,7 @@ int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y, Calib
 {
     const ImageFormationModel* model = meanModel_.get();
     if (!active_.empty() && !(model = sample.at(kActive)))
-        return STATUS_INVALID_INPUT;
+        return STATUS_INVALID_CALIBRATION;
     for (int j = 0; j < M_; ++j)
     {
         const Vec3d x0(nominal_.at<double>(j, 0), nominal_.at<double>(j, 1), nominal_.at<double>(j, 2));

@@ -77,7 +77,7 @@ public:
     /** The algorithm T on stacked image points p (2NM x 1) with the active calibration entries kActive
     (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. `sample` is the
     calling thread's model for drawn calibrations (unused without calibration error). Returns a #Status (an
-    invalid drawn calibration gives STATUS_INVALID_INPUT). */
+    invalid drawn calibration gives STATUS_INVALID_CALIBRATION). */
     int evaluate(const Mat& p, const Mat& kActive, double* y, CalibrationSample& sample) const;
 
 private:

@@ -75,6 +75,11 @@ PointSetUncertainty ErrorPropagator::propagatePoints(const Ptr<Triangulator>& tr
         if (reference.rows != M)
             CV_Error(Error::StsBadSize, format("truePoints must have one row per image point row (%d), got %d", M,
                                                reference.rows));
+        for (int i = 0; i < M; ++i)
+            for (int a = 0; a < 3; ++a)
+                if (!std::isfinite(reference.at<double>(i, a)))
+                    CV_Error(Error::StsBadArg, format("truePoints must be finite, entry (%d,%d) is %g", i, a,
+                                                      reference.at<double>(i, a)));
     }
     const FunctionUncertainty e = propagateFunction(triangulator, P, errors, detail::IdentityFunction(3 * M));
     PointSetUncertainty u;
@@ -128,15 +133,21 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
     parallel_for_(Range(0, K), [&](const Range& r) {
         for (int i = r.start; i < r.end; ++i)
         {
-            Ptr<ErrorPropagator> rowPropagator;
-            if (monteCarlo)
+            // A row with a non-finite entry gets its status (propagatePoints() would throw for the whole batch).
+            PointSetUncertainty u;
+            u.status = checkRange(P.row(i)) ? STATUS_OK : STATUS_INVALID_INPUT;
+            if (u.status == STATUS_OK)
             {
-                MonteCarloPropagator::Params params = monteCarlo->getParams();
-                params.seed = detail::monteCarloRowSeed(params.seed, i);
-                rowPropagator = MonteCarloPropagator::create(params);
+                Ptr<ErrorPropagator> rowPropagator;
+                if (monteCarlo)
+                {
+                    MonteCarloPropagator::Params params = monteCarlo->getParams();
+                    params.seed = detail::monteCarloRowSeed(params.seed, i);
+                    rowPropagator = MonteCarloPropagator::create(params);
+                }
+                const ErrorPropagator& propagator = rowPropagator ? *rowPropagator : *this;
+                u = propagator.propagatePoints(triangulator, P.row(i), errors);
             }
-            const ErrorPropagator& propagator = rowPropagator ? *rowPropagator : *this;
-            const PointSetUncertainty u = propagator.propagatePoints(triangulator, P.row(i), errors);
             const bool ok = u.status == STATUS_OK;
             for (int a = 0; a < 3; ++a)
             {

@@ -629,6 +629,133 @@ TEST(StereoUncertainty_Propagation, badInputNamesTheArgument)
     EXPECT_EQ(STATUS_BEHIND_VIEW, lin->propagatePoint(Triangulator::create(par), behind, InputErrors()).status);
 }
 
+// A batch promises a status per point: a row with NaN or Inf gets invalid_input and NaN results, the other
+// rows the results they get alone (before the fix, the one bad row threw for the whole batch, every method).
+TEST(StereoUncertainty_Propagation, batchRowWithNanOrInfGetsItsOwnStatus)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    Mat P;
+    P.push_back(imagePointsOf(*rig, Vec3d(0, 0, 2000)));
+    P.push_back(imagePointsOf(*rig, Vec3d(10, 0, 1500)));
+    P.push_back(imagePointsOf(*rig, Vec3d(-40, 20, 2500)));
+    P.at<double>(1, 2) = std::numeric_limits<double>::quiet_NaN();
+    Mat PInf = P.clone();
+    PInf.at<double>(1, 2) = std::numeric_limits<double>::infinity();
+    InputErrors e;
+    e.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.25));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 200;
+    const Ptr<ErrorPropagator> methods[3] = {LinearizationPropagator::create(), UnscentedPropagator::create(),
+                                             MonteCarloPropagator::create(mp)};
+    for (const Ptr<ErrorPropagator>& m : methods)
+        for (const Mat& in : {P, PInf})
+        {
+            Mat means, covs, biases, status;
+            ASSERT_NO_THROW(m->propagateBatch(tri, in, e, means, covs, biases, status)) << m->getDefaultName();
+            ASSERT_EQ(3, status.rows);
+            EXPECT_EQ(STATUS_INVALID_INPUT, status.at<int>(1)) << m->getDefaultName();
+            for (int c = 0; c < 3; ++c)
+                EXPECT_TRUE(cvIsNaN(means.at<double>(1, c)));
+            for (int row : {0, 2})
+            {
+                ASSERT_EQ(STATUS_OK, status.at<int>(row)) << m->getDefaultName() << " row " << row;
+                EXPECT_TRUE(checkRange(means.row(row)) && checkRange(covs.row(row)));
+                if (m.dynamicCast<MonteCarloPropagator>())
+                    continue;  // a batch row's draws depend on its index, not those of a single point
+                const PointUncertainty alone = m->propagatePoint(tri, in.row(row), e);
+                EXPECT_LE(maxAbs(means.row(row) - Mat(alone.mean).t()), 1e-9) << m->getDefaultName();
+                EXPECT_LE(maxAbs(covs.row(row) - Mat(alone.covariance).reshape(1, 1)),
+                          1e-9 * maxAbs(Mat(alone.covariance))) << m->getDefaultName();
+            }
+        }
+}
+
+// Sigma_k mixes px^2 (focal lengths ~1, principal points 0.25) and rad^2 (rotations 1e-8). The PSD check was
+// relative to max|Sigma_k|, so a negative rotation variance of -1e-9 (a tenth of a realistic one) and a
+// correlation of 1.05 between fx and rx passed; linearization then used the negative variance while the
+// unscented transform and Monte Carlo dropped it (their square root clamps it), and the methods silently
+// disagreed. Every method must reject both, naming the argument.
+TEST(StereoUncertainty_Propagation, psdCheckOfMixedScaleCovarianceIsScaleInvariant)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
+    const std::vector<String> names = rig->paramNames();
+    const int fx = (int)(std::find(names.begin(), names.end(), "view1.fx") - names.begin());
+    const int rx = (int)(std::find(names.begin(), names.end(), "view1.rx") - names.begin());
+    ASSERT_LT(rx, (int)names.size());
+    const Mat good = su_test::rigCalibrationCov(*rig);
+    Mat negative = good.clone(), overCorrelated = good.clone();
+    negative.at<double>(rx, rx) = -1e-9;
+    overCorrelated.at<double>(fx, rx) = overCorrelated.at<double>(rx, fx) =
+        1.05 * std::sqrt(good.at<double>(fx, fx) * good.at<double>(rx, rx));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 50;
+    const Ptr<ErrorPropagator> methods[3] = {LinearizationPropagator::create(), UnscentedPropagator::create(),
+                                             MonteCarloPropagator::create(mp)};
+    for (const Ptr<ErrorPropagator>& m : methods)
+    {
+        InputErrors e;
+        e.paramCov = good;
+        EXPECT_EQ(STATUS_OK, m->propagatePoint(tri, p, e).status) << m->getDefaultName();
+        for (const Mat& bad : {negative, overCorrelated})
+        {
+            e.paramCov = bad;
+            try
+            {
+                m->propagatePoint(tri, p, e);
+                ADD_FAILURE() << m->getDefaultName() << ": no exception for a non-PSD errors.paramCov";
+            }
+            catch (const cv::Exception& ex)
+            {
+                EXPECT_NE(std::string::npos, ex.err.find("errors.paramCov must be positive semi-definite")) << ex.err;
+            }
+        }
+    }
+}
+
+// Each outcome has its own status. A drawn calibration with a negative focal length was invalid_input, like a
+// NaN pixel: it is invalid_calibration. The normal matrix H of linearization: its reciprocal condition number
+// is (b/z)^2 for baseline b, so it is >= 4e-8 wherever the triangulation of the paper rig succeeds (up to
+// z = 1e6 mm; beyond, triangulation itself reports no_convergence / parallel_rays): ill_conditioned (rcond
+// < 1e-12, or H not positive definite, where a pseudo-inverse used to be returned with status ok) is a guard
+// that the built-in models do not reach, and every depth where triangulation succeeds gives a finite positive
+// covariance with status ok.
+TEST(StereoUncertainty_Propagation, invalidDrawnCalibrationAndIllConditionedHaveTheirOwnStatus)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    InputErrors e;
+    e.paramCov = su_test::rigCalibrationCov(*rig);
+    Mat k;
+    rig->getParams(k);
+    e.paramCov.at<double>(0, 0) = 4 * k.at<double>(0) * k.at<double>(0);  // sigma(fx) = 2 fx: a sigma point has fx < 0
+    EXPECT_EQ(STATUS_INVALID_CALIBRATION,
+              UnscentedPropagator::create()->propagatePoint(tri, imagePointsOf(*rig, Vec3d(0, 0, 2000)), e).status);
+    EXPECT_EQ("invalid_calibration", statusName(STATUS_INVALID_CALIBRATION));
+    EXPECT_EQ("ill_conditioned", statusName(STATUS_ILL_CONDITIONED));
+
+    const Ptr<ErrorPropagator> lin = LinearizationPropagator::create();
+    int triangulated = 0;
+    for (double z = 1e4; z <= 1e12; z *= 10)
+    {
+        const Mat p = imagePointsOf(*rig, Vec3d(0, 0, z));
+        Vec3d x;
+        const int st = tri->triangulatePoint(p.ptr<double>(), x);
+        const PointUncertainty u = lin->propagatePoint(tri, p, InputErrors());
+        if (st != STATUS_OK)
+        {
+            EXPECT_EQ(st, u.status) << "z = " << z;  // the triangulation's own status, never ok
+            continue;
+        }
+        ++triangulated;
+        ASSERT_EQ(STATUS_OK, u.status) << "z = " << z;
+        EXPECT_TRUE(checkRange(Mat(u.covariance)) && u.covariance(2, 2) > 0) << "z = " << z;
+    }
+    EXPECT_EQ(3, triangulated);  // 1e4, 1e5, 1e6 mm
+}
+
 TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
 {
     const Ptr<PinholeRigModel> rig = builtinModel("paper-rig").dynamicCast<PinholeRigModel>();

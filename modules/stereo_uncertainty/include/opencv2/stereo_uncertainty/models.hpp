@@ -35,12 +35,14 @@ enum Status
     (lambda < 0, e.g. kappa < 0 with alpha = 1) gives a covariance that is not positive semi-definite, and the
     measurement's sigma (or a point sampling of its points) is then not defined. Reported instead of clamping the
     variance to 0 (a silent sigma of 0). */
-    STATUS_NEGATIVE_VARIANCE = 10
+    STATUS_NEGATIVE_VARIANCE = 10,
+    STATUS_INVALID_CALIBRATION = 11,      //!< a drawn (or bias-shifted) calibration k is not a valid model (e.g. a focal length <= 0)
+    STATUS_ILL_CONDITIONED = 12           //!< linearization: the normal matrix H of the triangulation is (numerically) singular
 };
 
 /** @brief Short lower-case name of a #Status value ("ok", "behind_view", "outside_image", "no_convergence",
 "total_internal_reflection", "missed_surface", "wrong_channel", "parallel_rays", "invalid_input",
-"distortion_fold", "negative_variance"), used in the
+"distortion_fold", "negative_variance", "invalid_calibration", "ill_conditioned"), used in the
 tool's outputs. Unknown values give "unknown".
  */
 CV_EXPORTS_W String statusName(int status);

@@ -244,7 +244,8 @@ public:
     @param means output K x 3 CV_64F, mm.
     @param covariances output K x 9 CV_64F, row-major 3x3 per point, mm^2.
     @param biases optional output K x 3 CV_64F (w.r.t. T(p-bar, k-bar)).
-    @param status optional output K x 1 CV_32S #Status.
+    @param status optional output K x 1 CV_32S #Status: a row with a NaN or Inf entry gets STATUS_INVALID_INPUT
+    (and NaN results) while the other rows are computed; only a bad argument common to all rows throws.
 
     A MonteCarloPropagator draws each row from its own random stream, seeded from (Params::seed, row index)
     (row 0 from Params::seed itself, as propagatePoint() does): identical rows get independent samples, and the

@@ -6,6 +6,8 @@ set_target_properties(stereo_uncertainty_tool PROPERTIES OUTPUT_NAME stereo_unce
 find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)
 target_link_libraries(stereo_uncertainty_tool PRIVATE opencv_stereo_uncertainty opencv_imgcodecs)
 target_compile_options(stereo_uncertainty_tool PRIVATE ${SU_WARNING_FLAGS})
+# The installed tool finds the installed library from its own location (bin/../lib), wherever the prefix is.
+set_target_properties(stereo_uncertainty_tool PROPERTIES INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS stereo_uncertainty_tool RUNTIME DESTINATION bin)
 
 file(GLOB _su_samples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

@@ -8,6 +8,15 @@ cmake -S "$ROOT/test/consumer" -B "$WORK/consumer" -DCMAKE_PREFIX_PATH="$WORK/pr
 cmake --build "$WORK/consumer" >"$WORK/build.log" 2>&1 && pass "build the consumer" || fail "build: $(tail -5 "$WORK/build.log")"
 out=$(LD_LIBRARY_PATH="$WORK/prefix/lib" "$WORK/consumer/consumer") && pass "run: $out" || fail "run: $out"
 
+# The installed tool runs from its prefix, with no LD_LIBRARY_PATH (its install RPATH is bin/../lib), on an
+# installed copy of the prefix moved elsewhere too.
+out=$(env -u LD_LIBRARY_PATH "$WORK/prefix/bin/stereo_uncertainty" point --calib paper-rig --point 0,0,2000 \
+  --samples 2000 --output "$WORK/installed.json" 2>&1) \
+  && echo "$out" | grep -q "^linear " && pass "installed tool runs from its prefix" || fail "installed tool: $out"
+rm -rf "$WORK/moved" && cp -a "$WORK/prefix" "$WORK/moved"
+out=$(env -u LD_LIBRARY_PATH "$WORK/moved/bin/stereo_uncertainty" --help 2>&1) \
+  && pass "installed tool runs from a moved prefix" || fail "moved prefix: $out"
+
 # The README's C++ sample on the shipped stereo_calib files.
 "$BUILD/bin/stereo_calib_uncertainty" --intrinsics="$DATA/paper_rig_intrinsics.yml" --extrinsics="$DATA/paper_rig_extrinsics.yml" \
   --sigma-p=1 >"$WORK/sample.txt" 2>&1

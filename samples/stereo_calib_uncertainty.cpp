@@ -26,7 +26,8 @@ int main(int argc, char** argv)
     }
     try
     {
-        // 1. The rig, as stereo_calib.cpp calibrated it (world frame = camera 1, mm).
+        // 1. The rig, as stereo_calib.cpp calibrated it (world frame = camera 1; lengths in the unit of the
+        //    calibration target's square size).
         const su::Calibration calib =
             su::readCalibration(parser.get<String>("intrinsics") + "," + parser.get<String>("extrinsics"));
         // 2. The image error: sigma_p px on every coordinate of both images.
@@ -36,10 +37,15 @@ int main(int argc, char** argv)
         // 3. Optimal triangulation (reprojection error, eq. 4) and the unscented transform (eq. 12-13).
         const Ptr<su::Triangulator> tri = su::Triangulator::create(calib.model, errors.imagePointCov);
         const Ptr<su::ErrorPropagator> ut = su::UnscentedPropagator::create();
-        std::cout << "depth (mm)   sigma x    sigma y    sigma z  (mm)\n";
-        for (double z = 500; z <= 4000; z *= 2)
+        // 4. Depths of 2.5 to 20 baselines (the calibration's unit: stereo_calib.cpp's are chessboard squares).
+        const Ptr<su::PinholeRigModel> rig = calib.model.dynamicCast<su::PinholeRigModel>();
+        Mat R, T;
+        rig->getPose(1, R, T);
+        const double baseline = norm(T);
+        std::cout << "depth      sigma x    sigma y    sigma z  (the calibration's length unit)\n";
+        for (double z = 2.5 * baseline; z <= 20.01 * baseline; z *= 2)
         {
-            // 4. Project the true point into both images, then predict the error of its estimate.
+            // 5. Project the true point into both images, then predict the error of its estimate.
             Mat p(1, 4, CV_64F);
             for (int view = 0; view < 2; ++view)
             {
@@ -51,7 +57,7 @@ int main(int argc, char** argv)
             }
             const su::PointUncertainty u = ut->propagatePoint(tri, p, errors);
             const Vec3d s = u.sigma();
-            std::cout << format("%10.0f %10.4f %10.4f %10.4f\n", z, s[0], s[1], s[2]);
+            std::cout << format("%10.4g %10.4g %10.4g %10.4g\n", z, s[0], s[1], s[2]);
         }
     }
     catch (const cv::Exception& e)

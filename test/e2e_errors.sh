@@ -48,6 +48,9 @@ expect_error "wrong column count" "short.csv:2: 2 columns, expected 3" "$TOOL" p
 expect_error "missing column" "missing column 'z'" "$TOOL" project --points "$WORK/missingcol.csv" --output "$WORK/out.csv"
 expect_error "missing input file" "cannot open" "$TOOL" project --points "$WORK/nope.csv" --output "$WORK/out.csv"
 expect_error "unknown output format" "unknown output format" "$TOOL" project --points "$WORK/points.csv" --output "$WORK/out.txt"
+# One message that lists what the subcommand writes (point listed .csv as valid, then refused x.csv).
+expect_error "point: .txt" "out.txt: unknown output format '.txt': point writes .json, .yml \(.yaml\) or .xml$" \
+  "$TOOL" point --point 0,0,2000 --output "$WORK/out.txt"
 expect_error "malformed calibration file" "malformed.yml" "$TOOL" project --calib "$WORK/malformed.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"
 expect_error "missing calibration file" "nothere.yml" "$TOOL" project --calib "$WORK/nothere.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"
 expect_error "missing node D2" "intr.yml.*D2" "$TOOL" project --calib "$WORK/intr.yml,$WORK/extr.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"

@@ -106,6 +106,6 @@ expect_error "unknown kind" "--kind: 'volume'" "$TOOL" measure --kind volume --p
 expect_error "bad method" "--method" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --method exact --output "$WORK/out.json"
 expect_error "malformed point" "point 2.*not x,y,z" "$TOOL" measure --kind length --points "0,0,1000;10,0" --output "$WORK/out.json"
 expect_error "point not seen" "not seen by view" "$TOOL" measure --kind length --points "0,0,1000;0,0,-10" --output "$WORK/out.json"
-expect_error "csv output refused" "structured" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --output "$WORK/out.csv"
+expect_error "csv output refused" "measure writes .json, .yml \(.yaml\) or .xml, not .csv" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --output "$WORK/out.csv"
 if "$TOOL" measure --help | grep -q "usage: stereo_uncertainty measure"; then pass "measure --help"; else fail "measure --help"; fi
 finish

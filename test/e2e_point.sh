@@ -22,7 +22,10 @@ print("sigma_z:", [m[k]["sigma"][2] for k in ("linear", "unscented", "montecarlo
 PY
 }
 
-"$TOOL" point --point 0,0,2000 --sigma-p 1 --samples 20000 --output "$WORK/rig.json" >/dev/null
+"$TOOL" point --point 0,0,2000 --sigma-p 1 --samples 20000 --output "$WORK/rig.json" >"$WORK/rig.txt"
+# The table prints significant digits: a linearization bias of ~1e-14 is not "0.00000".
+grep -q "^linear " "$WORK/rig.txt" && ! grep -qE " -?0\.00000( |$)" "$WORK/rig.txt" && grep -q "^point (0, 0, 2000) mm on paper-rig" "$WORK/rig.txt" \
+  && pass "point table: significant digits, mm for a built-in system" || fail "point table: $(cat "$WORK/rig.txt")"
 check_json "$WORK/rig.json" && pass "paper-rig point" || fail "paper-rig point"
 "$TOOL" point --calib paper-endoscope --point=-2,1,25 --sigma-p=0.3 --samples=20000 --output "$WORK/endo.json" >/dev/null
 check_json "$WORK/endo.json" && pass "paper-endoscope point" || fail "paper-endoscope point"
@@ -30,12 +33,17 @@ check_json "$WORK/endo.json" && pass "paper-endoscope point" || fail "paper-endo
 grep -q "calibration_error: 1" "$WORK/calib.yml" && pass "calibration error from the file" || fail "calibration error flag"
 
 expect_error "point behind the cameras" "not seen by view 1 \(behind_view\)" "$TOOL" point --point 0,0,-100 --output "$WORK/out.json"
-expect_error "point beyond the distortion's fold (stereo_calib)" "not seen by view 1 \(distortion_fold\)" "$TOOL" point \
-  --calib "$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml" --point 50,0,15 --output "$WORK/out.json"
+# stereo_calib writes no image size: a warning says outside_image cannot be reported, then the one-line error.
+rc=0; "$TOOL" point --calib "$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml" --point 50,0,15 \
+  --output "$WORK/out.json" 2>"$WORK/fold.err" || rc=$?
+[ "$rc" -eq 2 ] && [ "$(wc -l <"$WORK/fold.err")" -eq 2 ] && grep -q "warning: .* gives no image size for view 1" "$WORK/fold.err" \
+  && tail -1 "$WORK/fold.err" | grep -q "not seen by view 1 (distortion_fold)" && [ ! -e "$WORK/out.json" ] \
+  && pass "point beyond the distortion's fold (stereo_calib): $(tail -1 "$WORK/fold.err")" \
+  || fail "point beyond the fold: rc $rc, $(cat "$WORK/fold.err")"
 expect_error "point outside the images" "outside_image" "$TOOL" point --point 5000,0,1000 --output "$WORK/out.json"
 expect_error "bad method" "--method" "$TOOL" point --point 0,0,2000 --method bogus --output "$WORK/out.json"
 expect_error "bad probability" "--probability" "$TOOL" point --point 0,0,2000 --probability 1.5 --output "$WORK/out.json"
 expect_error "non-positive samples" "--samples" "$TOOL" point --point 0,0,2000 --samples 0 --output "$WORK/out.json"
 expect_error "calib-cov without one" "no covariance" "$TOOL" point --point 0,0,2000 --calib-cov --output "$WORK/out.json"
-expect_error "csv output refused" "structured" "$TOOL" point --point 0,0,2000 --output "$WORK/out.csv"
+expect_error "csv output refused" "point writes .json, .yml \(.yaml\) or .xml, not .csv" "$TOOL" point --point 0,0,2000 --output "$WORK/out.csv"
 finish

@@ -33,7 +33,11 @@ for a, b in zip(j, c):
     for k in ("u1", "v1", "u2", "v2"):
         assert abs(a[k] - float(b[k])) < 1e-9, (k, a[k], b[k])
 PY
-"$TOOL" triangulate --points "$WORK/pix.csv" --output "$WORK/xyz.yml"
+"$TOOL" triangulate --points "$WORK/pix.csv" --output "$WORK/xyz.yml" 2>"$WORK/tri.err"
+grep -q "the covariance columns are for sigma_p = 1 px" "$WORK/tri.err" && pass "triangulate says it assumes sigma_p = 1 px" \
+  || fail "no note about the default sigma_p: $(cat "$WORK/tri.err")"
+"$TOOL" triangulate --points "$WORK/pix.csv" --sigma-p 0.5 --output "$WORK/xyz2.yml" 2>"$WORK/tri2.err"
+[ ! -s "$WORK/tri2.err" ] && pass "no note with --sigma-p" || fail "note with --sigma-p: $(cat "$WORK/tri2.err")"
 grep -q "status: ok" "$WORK/xyz.yml" && pass "yaml output" || fail "yaml output: $(head -5 "$WORK/xyz.yml")"
 
 # A point behind the cameras and one outside both images get statuses; the other rows still get results.

@@ -23,7 +23,10 @@ int cmdDemo(int argc, char** argv)
                  {{"calib", "C", "paper-rig", false, kCalibHelp},
                   {"sigma-p", "S", "1", false, "image noise sigma_p, px"},
                   {"trials", "N", "2000", false, "noisy observations per point"},
-                  {"seed", "K", "2018", false, "random seed"}});
+                  {"seed", "K", "2018", false, "random seed"},
+                  {"z", "LIST", "", false,
+                   "depths, in the calibration's length unit (default: 5, 10 and 15 baselines for a rig, 10, 25, 40 "
+                   "for an endoscope)"}});
     if (!opts.parse(argc, argv, 2))
         return 0;
     const double sigma = opts.number("sigma-p");
@@ -37,12 +40,12 @@ int cmdDemo(int argc, char** argv)
     const int n = model.numViews();
 
     // Points at the centre and near the edge (80% of the half-width) of the common field, over the working
-    // range: 1000-3000 mm for a rig, 10-40 mm for an endoscope (a model without a closed-form forward map).
-    const bool endoscope = !model.hasExplicitForward();
-    const double zs[3] = {endoscope ? 10.0 : 1000.0, endoscope ? 25.0 : 2000.0, endoscope ? 40.0 : 3000.0};
+    // range of the calibration (its unit: a stereo_calib rig is in chessboard squares) or --z.
+    const std::vector<double> zs = opts.has("z") && !opts.str("z").empty() ? parseRangeOrList(opts.str("z"), "--z")
+                                                                           : workingDepths(model);
     std::cout << "stereo_uncertainty demo: " << opts.str("calib") << ", sigma_p = " << sigma << " px, " << trials
               << " noisy observations per point, seed " << opts.str("seed") << "\n\n";
-    std::cout << cv::format("%-28s %-9s %10s %10s %10s   %9s %9s %9s\n", "true point (mm)", "status", "bias x",
+    std::cout << cv::format("%-28s %-9s %10s %10s %10s   %9s %9s %9s\n", "true point", "status", "bias x",
                             "bias y", "bias z", "sigma x", "sigma y", "sigma z");
     cv::RNG rng((uint64_t)opts.integer("seed"));
     const cv::Ptr<Triangulator> tri = Triangulator::create(calib.model, cv::Mat(1, 1, CV_64F, cv::Scalar(sigma * sigma)));
@@ -100,7 +103,8 @@ int cmdDemo(int argc, char** argv)
                                     bias[1], bias[2], sd[0], sd[1], sd[2])
                       << "\n";
         }
-    std::cout << "\nbias = mean(x^ - x), sigma = standard deviation of x^, both in mm, from the noisy trials.\n";
+    std::cout << "\nbias = mean(x^ - x), sigma = standard deviation of x^, both in " << lengthUnit(calib)
+              << ", from the noisy trials.\n";
     return 0;
 }
 

@@ -97,7 +97,7 @@ int cmdMeasure(int argc, char** argv)
         {"calib", "C", "paper-rig", false, kCalibHelp},
         {"kind", "K", "", true, std::string("the measurement: ") + kKinds},
         {"points", "\"x1,y1,z1;x2,y2,z2;...\"", "", true,
-         "the true world points, mm (world frame), in the kind's order: length 2 points; area 3; point-line: the "
+         "the true world points, in the calibration's length unit (world frame), in the kind's order: length 2 points; area 3; point-line: the "
          "point, then 2 points of the line; point-plane: the point, then 3 points of the plane; angle: 3 (at the "
          "middle point) or 4 (between segments 1-2 and 3-4); polyline 2 or more. Values may start with '-' "
          "(--points -0.5,0,10;0.5,0,10 or --points=-0.5,0,10;0.5,0,10)"},
@@ -118,9 +118,7 @@ int cmdMeasure(int argc, char** argv)
                  specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
-    const std::string out = opts.str("output"), fmt = outputFormat(out);
-    if (fmt == "csv")
-        throw UsageError(out + ": measure writes a structured file: use .json, .yml or .xml");
+    const std::string out = opts.str("output"), fmt = outputFormat(out, "measure", true);
     const std::vector<std::string> methods = methodList(
         opts, {"linear", "unscented", "montecarlo", "point-sampling", "interval-linear", "interval-unscented", "ellipsoid", "all"});
     const double probability = probabilityOption(opts);

@@ -40,7 +40,7 @@ int cmdPoint(int argc, char** argv)
 {
     std::vector<OptionSpec> specs = {
         {"calib", "C", "paper-rig", false, kCalibHelp},
-        {"point", "X,Y,Z", "", true, "the true world point, mm (world frame)"},
+        {"point", "X,Y,Z", "", true, "the true world point, in the calibration's length unit (mm for the built-in systems; world frame)"},
         {"method", "M", "all", false, "linear, unscented, montecarlo, a comma-separated list, or all"},
         {"output", "OUT", "", true, "results: .json, .yml or .xml (cv::FileStorage)"},
         {"samples-output", "FILE.csv", "", false,
@@ -54,9 +54,7 @@ int cmdPoint(int argc, char** argv)
                  specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
-    const std::string out = opts.str("output"), fmt = outputFormat(out);
-    if (fmt == "csv")
-        throw UsageError(out + ": point writes a structured file: use .json, .yml or .xml");
+    const std::string out = opts.str("output"), fmt = outputFormat(out, "point", true);
     const std::vector<std::string> methods = methodList(opts, {"linear", "unscented", "montecarlo", "all"});
     const double probability = probabilityOption(opts);
     const cv::Vec3d X = parsePoint(opts.str("point"), "--point");
@@ -152,13 +150,18 @@ int cmdPoint(int argc, char** argv)
     }
     file.commit();
 
-    std::cout << cv::format("point (%g, %g, %g) mm on %s\n", X[0], X[1], X[2], opts.str("calib").c_str());
+    if (calib.unit.empty())
+        std::cout << cv::format("point (%g, %g, %g) on %s (lengths in %s)\n", X[0], X[1], X[2],
+                                opts.str("calib").c_str(), lengthUnit(calib).c_str());
+    else
+        std::cout << cv::format("point (%g, %g, %g) %s on %s\n", X[0], X[1], X[2], calib.unit.c_str(),
+                                opts.str("calib").c_str());
     std::cout << cv::format("%-11s %10s %10s %10s   %9s %9s %9s\n", "method", "bias x", "bias y", "bias z", "sigma x",
                             "sigma y", "sigma z");
     for (const auto& r : results)
     {
         const cv::Vec3d b = r.second.bias, s = r.second.sigma();
-        std::cout << cv::format("%-11s %10.5f %10.5f %10.5f   %9.5f %9.5f %9.5f\n", r.first.c_str(), b[0], b[1], b[2], s[0],
+        std::cout << cv::format("%-11s %10.4g %10.4g %10.4g   %9.4g %9.4g %9.4g\n", r.first.c_str(), b[0], b[1], b[2], s[0],
                                 s[1], s[2]);
     }
     if (opts.has("budget"))

@@ -4,6 +4,7 @@
 // `project` and `triangulate`: point tables through the model, one output row per input row.
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "commands.hpp"
@@ -23,7 +24,21 @@ Calibration loadCalibration(const std::string& source)
 {
     if (source.empty())
         throw UsageError("--calib: empty value");
-    return readCalibration(source);
+    const Calibration c = readCalibration(source);
+    // OpenCV's stereo_calib.cpp writes no image size: then no pixel is ever outside the image. Say so.
+    for (int i = 0; i < c.model->numViews(); ++i)
+        if (c.model->imageSize(i).empty())
+        {
+            std::cerr << "stereo_uncertainty: warning: " << source << " gives no image size for view " << i + 1
+                      << ": outside_image is never reported (add image_width and image_height)" << std::endl;
+            break;
+        }
+    return c;
+}
+
+std::string lengthUnit(const Calibration& calib)
+{
+    return calib.unit.empty() ? std::string("the calibration's unit") : calib.unit;
 }
 
 //! Column names u1,v1,...,uN,vN (views counted from 1 in files, as users count them).
@@ -40,15 +55,15 @@ static std::vector<std::string> imageColumns(int numViews)
 
 int cmdProject(int argc, char** argv)
 {
-    Options opts("project", "Projects world points (CSV columns x,y,z in mm, world frame) into every view; writes "
+    Options opts("project", "Projects world points (CSV columns x,y,z in the calibration's length unit, world frame) into every view; writes "
                             "u1,v1,...,uN,vN (px) and a status per point (outside_image keeps the pixels).",
                  {{"calib", "C", "paper-rig", false, kCalibHelp},
-                  {"points", "IN.csv", "", true, "input points, CSV with header x,y,z (mm)"},
+                  {"points", "IN.csv", "", true, "input points, CSV with header x,y,z"},
                   {"output", "OUT", "", true, "output table: .csv, .yml, .json or .xml"}});
     if (!opts.parse(argc, argv, 2))
         return 0;
     const std::string out = opts.str("output");
-    outputFormat(out);  // reject an unknown extension before doing any work
+    outputFormat(out, "project");  // reject an unknown extension before doing any work
     const Calibration calib = loadCalibration(opts.str("calib"));
     const ImageFormationModel& model = *calib.model;
     const Table in = readCsvTable(opts.str("points"), {"x", "y", "z"});
@@ -91,14 +106,14 @@ int cmdTriangulate(int argc, char** argv)
         specs.push_back(s);
     Options opts("triangulate",
                  "Triangulates image points (CSV columns u1,v1,...,uN,vN in px) by minimizing the chosen cost; "
-                 "writes x,y,z (mm, world frame), the covariance of each point (cxx,cxy,cxz,cyy,cyz,czz in mm^2, by "
+                 "writes x,y,z (world frame, the calibration's length unit: mm for the built-ins), the covariance of each point (cxx,cxy,cxz,cyy,cyz,czz, its square, by "
                  "--method, for the image error --sigma-p and optionally the calibration error --calib-cov) and a "
                  "status per point.",
                  specs);
     if (!opts.parse(argc, argv, 2))
         return 0;
     const std::string out = opts.str("output");
-    outputFormat(out);
+    outputFormat(out, "triangulate");
     const std::string costName = opts.str("cost");
     Triangulator::Params params;
     if (costName == "default") params.cost = COST_DEFAULT;
@@ -110,6 +125,9 @@ int cmdTriangulate(int argc, char** argv)
         throw UsageError("--method: triangulate writes one covariance per point: give one method");
     const Calibration calib = loadCalibration(opts.str("calib"));
     const InputErrors errors = inputErrors(opts, calib);
+    if (!opts.has("sigma-p") && !opts.has("image-cov") && calib.imagePointCovariance.empty())
+        std::cerr << "stereo_uncertainty triangulate: note: no --sigma-p, --image-cov or image_point_covariance in the "
+                     "calibration: the covariance columns are for sigma_p = 1 px" << std::endl;
     const cv::Ptr<ErrorPropagator> prop = makePropagator(methods[0], opts);
     const int n = calib.model->numViews();
     const Table in = readCsvTable(opts.str("points"), imageColumns(n));

@@ -186,14 +186,14 @@ int cmdSweep(int argc, char** argv)
          "points: a grid of world points (z, x or x-frac, y, sigma-p); segments: a grid of segments centred at "
          "(x, y, z) (length, orientation, sigma-p), measured with --kind length"},
         {"kind", "K", "length", false, "segments: the measurement (length)"},
-        {"length", "LIST", "1", false, "segments: lengths, mm"},
+        {"length", "LIST", "1", false, "segments: lengths (the calibration's length unit)"},
         {"orientation", "LIST", "x", false, "segments: directions, a list of x, y, z"},
-        {"z", "RANGE", "", true, "depths, mm: start:stop:step or a list a,b,c"},
-        {"x", "LIST", "", false, "x positions, mm (world frame); default: --x-frac"},
+        {"z", "RANGE", "", true, "depths (the calibration's length unit): start:stop:step or a list a,b,c"},
+        {"x", "LIST", "", false, "x positions (world frame); default: --x-frac"},
         {"x-frac", "LIST", "0", false,
          "x as a fraction of the half-width of the field all views see at each depth, from its centre (0 = centre, "
          "0.8 = near the edge)"},
-        {"y", "LIST", "0", false, "y positions, mm"},
+        {"y", "LIST", "0", false, "y positions (world frame)"},
         {"method", "M", "linear,unscented", false,
          "linear, unscented, montecarlo (segments also point-sampling, interval-linear, interval-unscented, "
          "ellipsoid), a "
@@ -214,7 +214,7 @@ int cmdSweep(int argc, char** argv)
     if (!opts.parse(argc, argv, 2))
         return 0;
     const std::string out = opts.str("output");
-    outputFormat(out);
+    outputFormat(out, "sweep");
     const std::string grid = opts.str("grid");
     if (grid != "points" && grid != "segments")
         throw UsageError("--grid: '" + grid + "' is not one of points, segments");

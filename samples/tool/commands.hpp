@@ -30,6 +30,10 @@ cv::Mat imagePointsOrFail(const cv::stereo_uncertainty::ImageFormationModel& mod
 //! The calibration named by --calib (a built-in name, a file, or "intrinsics.yml,extrinsics.yml").
 cv::stereo_uncertainty::Calibration loadCalibration(const std::string& source);
 
+/** The length unit of a calibration, for printed tables: the unit it states (Calibration::unit; "mm" for the
+built-in systems), else "the calibration's unit" (its lengths are in the unit of its target's square size). */
+std::string lengthUnit(const cv::stereo_uncertainty::Calibration& calib);
+
 //! The help line shared by every --calib option.
 extern const char* const kCalibHelp;
 

@@ -77,17 +77,23 @@ Table readCsvTable(const std::string& path, const std::vector<std::string>& colu
     return t;
 }
 
-std::string outputFormat(const std::string& path)
+std::string outputFormat(const std::string& path, const std::string& command, bool structuredOnly)
 {
+    const std::string writes = structuredOnly ? ".json, .yml (.yaml) or .xml" : ".csv, .yml (.yaml), .json or .xml";
     const size_t dot = path.find_last_of('.');
     std::string ext = dot == std::string::npos ? std::string() : path.substr(dot + 1);
     for (char& ch : ext)
         ch = (char)std::tolower((unsigned char)ch);
-    if (ext == "csv") return "csv";
-    if (ext == "yml" || ext == "yaml") return "yml";
-    if (ext == "json") return "json";
-    if (ext == "xml") return "xml";
-    throw UsageError(path + ": unknown output format '." + ext + "' (use .csv, .yml, .yaml, .json or .xml)");
+    std::string fmt;
+    if (ext == "csv" && !structuredOnly) fmt = "csv";
+    else if (ext == "yml" || ext == "yaml") fmt = "yml";
+    else if (ext == "json") fmt = "json";
+    else if (ext == "xml") fmt = "xml";
+    else
+        throw UsageError(path + ": " + (ext == "csv" ? "" : "unknown output format '." + ext + "': ") +
+                         (command.empty() ? "the output" : command) + " writes " + writes +
+                         (ext == "csv" ? ", not .csv" : ""));
+    return fmt;
 }
 
 int fileStorageFlags(const std::string& format)

@@ -28,7 +28,8 @@ lines are skipped. Errors name the file, the line and the column. */
 Table readCsvTable(const std::string& path, const std::vector<std::string>& columns);
 
 /** Output format from the file name: "csv", "yml", "json" or "xml"; anything else is a UsageError. */
-std::string outputFormat(const std::string& path);
+std::string outputFormat(const std::string& path, const std::string& command = std::string(),
+                         bool structuredOnly = false);
 
 /** Writes a table of numeric columns plus a final "status" text column. CSV: a header and one line per row
 (numbers with 17 significant digits, "nan" for missing values). YAML/JSON/XML: a node `rootName` holding a

@@ -34,6 +34,26 @@ bool commonFieldAtDepth(const ImageFormationModel& model, double z, double y, do
     return xmin <= xmax;
 }
 
+std::vector<double> workingDepths(const ImageFormationModel& model)
+{
+    const PinholeRigModel* rig = dynamic_cast<const PinholeRigModel*>(&model);
+    if (!rig)
+        return {10.0, 25.0, 40.0};
+    std::vector<cv::Vec3d> centres;
+    for (int v = 0; v < rig->numViews(); ++v)
+    {
+        cv::Matx33d R;
+        cv::Vec3d t;
+        rig->getPose(v, R, t);
+        centres.push_back(-(R.t() * t));
+    }
+    double b = 0;
+    for (size_t i = 0; i < centres.size(); ++i)
+        for (size_t j = i + 1; j < centres.size(); ++j)
+            b = std::max(b, cv::norm(centres[i] - centres[j]));
+    return {5 * b, 10 * b, 15 * b};
+}
+
 std::vector<double> parseRangeOrList(const std::string& text, const std::string& what)
 {
     std::vector<double> out;
@@ -43,9 +63,12 @@ std::vector<double> parseRangeOrList(const std::string& text, const std::string&
         const double a = parseNumber(range[0], what), b = parseNumber(range[1], what), s = parseNumber(range[2], what);
         if (!(s > 0) || !(b >= a))
             throw UsageError(what + ": '" + text + "' must be start:stop:step with step > 0 and stop >= start");
-        const long long n = (long long)std::floor((b - a) / s + 1e-9) + 1;
-        if (n > 100000)
+        // The count as a double first: (b - a) / s may overflow (0:1e300:1e-300), and converting an infinite or
+        // too large double to an integer is undefined (found by the options fuzz target).
+        const double count = std::floor((b - a) / s + 1e-9) + 1;
+        if (!(count <= 100000))
             throw UsageError(what + ": '" + text + "' has more than 10^5 values");
+        const long long n = (long long)count;
         for (long long i = 0; i < n; ++i)
             out.push_back(a + i * s);
         return out;

@@ -17,6 +17,12 @@ z/1000 over |x| <= 2z; false when no view sees a common point there. */
 bool commonFieldAtDepth(const cv::stereo_uncertainty::ImageFormationModel& model, double z, double y, double& xmin,
                         double& xmax);
 
+/** The working range of a system, from its calibration, in the calibration's length unit: for a pinhole rig
+(PinholeRigModel) the depths 5, 10 and 15 baselines in front of view 0 (the largest distance between two
+projection centres; 1000, 2000, 3000 mm for the paper's 200 mm rig, 16.7, 33.4, 50.1 squares for OpenCV's
+stereo_calib sample); for any other model (the prism endoscope) the paper's 10, 25 and 40 mm. */
+std::vector<double> workingDepths(const cv::stereo_uncertainty::ImageFormationModel& model);
+
 /** Values of "start:stop:step" (stop included when reached to 1e-9 of a step) or a comma-separated list;
 throws UsageError naming `what`. */
 std::vector<double> parseRangeOrList(const std::string& text, const std::string& what);

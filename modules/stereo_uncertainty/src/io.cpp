@@ -250,6 +250,20 @@ Ptr<ImageFormationModel> createModel(const String& source, F create)
 }
 
 // The pair of samples/cpp/stereo_calib.cpp (files[0] = intrinsics, files.back() = extrinsics), or one file.
+//! The optional string node `unit` of any of the files (Calibration::unit), or empty.
+String readOptionalUnit(const std::vector<const InputFile*>& files)
+{
+    for (const InputFile* f : files)
+        if (f->has("unit"))
+        {
+            const FileNode n = (*f)["unit"];
+            if (!n.isString() || ((String)n).empty())
+                wrongNode(f->name(), n, "unit", "a non-empty string naming the length unit (e.g. \"mm\")");
+            return (String)n;
+        }
+    return String();
+}
+
 Calibration readStereoCalib(const std::vector<const InputFile*>& files)
 {
     const size_t in = 0, ex = files.size() - 1;
@@ -267,6 +281,7 @@ Calibration readStereoCalib(const std::vector<const InputFile*>& files)
         source += "," + files[i]->name();
     Calibration c;
     c.model = createModel(source, [&] { return PinholeRigModel::create(M1, D1, M2, D2, imageSize, R, T); });
+    c.unit = readOptionalUnit(files);
     return c;
 }
 
@@ -285,6 +300,7 @@ Calibration readSingleCamera(const InputFile& f)
                                                 std::vector<Mat>{Mat::zeros(3, 1, CV_64F)},
                                                 std::vector<Mat>{Mat::zeros(3, 1, CV_64F)});
     });
+    c.unit = readOptionalUnit(files);
     return c;
 }
 
@@ -456,6 +472,7 @@ Calibration readModuleFile(const InputFile& f)
         fileError(Error::StsParseError, f.name(), "the " + type + " model read from the file has no views");
     c.paramCovariance = readParamCovariance(f.name(), f.root(), *c.model);
     c.imagePointCovariance = readImagePointCovariance(f.name(), f.root(), c.model->numViews());
+    c.unit = readOptionalUnit({&f});
     return c;
 }
 
@@ -532,6 +549,8 @@ void writeContents(FileStorage& fs, int format, const Calibration& c, const Mat&
         fs.writeComment("Format: see opencv2/stereo_uncertainty/io.hpp and samples/data/README.md.");
     }
     c.model->write(fs);  // its nodes, the type node `model` included (see checkModelWritesType)
+    if (!c.unit.empty())
+        fs << "unit" << c.unit;
     if (!paramCov.empty())
     {
         fs << "param_names" << c.model->paramNames();
@@ -568,6 +587,7 @@ Calibration readCalibration(const String& source)
     {
         Calibration c;
         c.model = builtinModel(source);
+        c.unit = "mm";
         return c;
     }
     std::error_code ec;

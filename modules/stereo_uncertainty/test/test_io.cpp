@@ -1178,5 +1178,29 @@ TEST(StereoUncertainty_IO, imagePointNodesAreExclusive)
                            {file + ": nodes 'image_point_sigma' and 'image_point_covariance' are mutually exclusive"}));
 }
 
+// Every output said "mm" although a calibration's lengths are in its target's unit (stereo_calib.cpp's are
+// chessboard squares). The format carries an optional `unit` node: read from every kind of file, written
+// back, "mm" for the built-ins, empty (the calibration's unit) when the file states none.
+TEST(StereoUncertainty_IO, unitNode)
+{
+    TempDir dir;
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    EXPECT_EQ("mm", readCalibration("paper-rig").unit);
+    EXPECT_EQ("", readCalibration(su_test::dataPath("stereo_calib_intrinsics.yml") + "," +
+                                  su_test::dataPath("stereo_calib_extrinsics.yml")).unit);
+    const std::string file = dir.file("rig.yml");
+    writeModuleYaml(file, rig, [&](FileStorage& fs) { fs << "unit" << "squares"; });
+    const Calibration c = readCalibration(file);
+    EXPECT_EQ("squares", c.unit);
+    for (const char* ext : {".yml", ".json", ".xml"})
+    {
+        const std::string out = dir.file(std::string("out") + ext);
+        writeCalibration(out, c);
+        EXPECT_EQ("squares", readCalibration(out).unit) << ext;
+    }
+    writeModuleYaml(file, rig, [&](FileStorage& fs) { fs << "unit" << 3; });
+    EXPECT_TRUE(throwsWith([&] { readCalibration(file); }, Error::StsParseError, {file + ": node 'unit'"}));
+}
+
 }  // namespace
 }  // namespace opencv_test

@@ -27,6 +27,11 @@ struct CV_EXPORTS_W_SIMPLE Calibration
     /** Image-point covariance Sigma_p of one world point's stacked image points (u0, v0, u1, v1, ...),
     2N x 2N CV_64F (px^2), or empty when the file gives none. */
     CV_PROP_RW Mat imagePointCovariance;
+    /** The length unit of the model's lengths (translations, world points), as the file states it in its
+    optional top-level string node `unit` (e.g. "mm"; "mm" for the built-in systems), or empty when it does not:
+    then lengths are in the unit of the calibration target's square size (OpenCV's stereo_calib.cpp writes no
+    unit; with its default square size 1 its lengths are chessboard squares). */
+    CV_PROP_RW String unit;
 };
 
 /** @brief Reads a calibration through cv::FileStorage (XML, YAML or JSON alike; the format is detected from
@@ -73,6 +78,7 @@ a row or a column of 4, 5, 8, 12 or 14 coefficients in OpenCV's order, or an emp
     parameter of that name, and the entries of coefficients the view does not have must be 0. An extrinsics
     vector has 6 entries (rx, ry, rz in rad, tx, ty, tz in mm) of the view's pose (the order of
     stdDeviationsExtrinsics). The skew and the poses of views not covered get 0. Sigma_k is diagonal.
+- `unit` (optional string, in every format read here): the length unit (Calibration::unit).
 - the image-point covariance Sigma_p, optional, given by at most one of:
   - `image_point_sigma`: a number sigma_p > 0 (px), Sigma_p = sigma_p^2 I (2N x 2N);
   - `image_point_covariance`: 2N x 2N symmetric positive definite (px^2), order (u0, v0, u1, v1, ...).

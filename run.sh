@@ -11,7 +11,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make pkg-config libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev libboost-math-dev
           python3 python3-numpy python3-matplotlib doxygen texlive-binaries libjs-mathjax
-          opencv-doc)
+          opencv-doc clang libclang-rt-14-dev)  # clang + its runtimes: test/sanitizers.sh and test/fuzz.sh
 
 install_dependencies() {
   local missing=()

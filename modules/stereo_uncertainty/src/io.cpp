@@ -258,7 +258,7 @@ String readOptionalUnit(const std::vector<const InputFile*>& files)
         {
             const FileNode n = (*f)["unit"];
             if (!n.isString() || ((String)n).empty())
-                wrongNode(f->name(), n, "unit", "a non-empty string naming the length unit (e.g. \"mm\")");
+                detail::wrongNode(f->name(), n, "unit", "a non-empty string naming the length unit (e.g. \"mm\")");
             return (String)n;
         }
     return String();

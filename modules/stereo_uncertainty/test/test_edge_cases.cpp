@@ -12,18 +12,7 @@ using namespace cv::stereo_uncertainty;
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-Mat pixelsOf(const ImageFormationModel& model, const Vec3d& X)
-{
-    Mat p(1, 2 * model.numViews(), CV_64F);
-    for (int i = 0; i < model.numViews(); ++i)
-    {
-        Vec2d q;
-        CV_Assert(model.projectPoint(i, X, q) == STATUS_OK);
-        p.at<double>(2 * i) = q[0];
-        p.at<double>(2 * i + 1) = q[1];
-    }
-    return p;
-}
+using su_test::imagePointsOf;
 
 // The image is [-0.5, w - 0.5] x [-0.5, h - 0.5] (pixel centres at integers): a point imaged 1e-6 px inside
 // the border is ok, 1e-6 px outside is outside_image, with its pixel kept.
@@ -46,27 +35,30 @@ TEST(StereoUncertainty_EdgeCases, imageBorderAndJustOutside)
 }
 
 // Near-parallel rays: ten times the paper rig's working range (z = 30 m). Every method gives its status or a
-// finite positive covariance; linearization's sigma_z grows as z^2 (first order: sigma_z = z^2 sigma_p/(f b)),
-// so from 3 m to 30 m by 100 to 1e-3 relative.
+// finite positive covariance; linearization's sigma_z grows about as z^2 (from 3 m to 30 m by ~100).
 TEST(StereoUncertainty_EdgeCases, nearParallelRaysAtTenTimesTheWorkingRange)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
     const Ptr<Triangulator> tri = Triangulator::create(rig);
     InputErrors e;
     e.imagePointCov = Mat(1, 1, CV_64F, Scalar(1.0));
-    const PointUncertainty near = LinearizationPropagator::create()->propagatePoint(tri, pixelsOf(*rig, Vec3d(0, 0, 3000)), e);
-    const PointUncertainty far = LinearizationPropagator::create()->propagatePoint(tri, pixelsOf(*rig, Vec3d(0, 0, 30000)), e);
+    const PointUncertainty near = LinearizationPropagator::create()->propagatePoint(tri, imagePointsOf(*rig, Vec3d(0, 0, 3000)), e);
+    const PointUncertainty far = LinearizationPropagator::create()->propagatePoint(tri, imagePointsOf(*rig, Vec3d(0, 0, 30000)), e);
     ASSERT_EQ(STATUS_OK, near.status);
     ASSERT_EQ(STATUS_OK, far.status);
-    EXPECT_NEAR(100, far.sigma()[2] / near.sigma()[2], 0.1);
+    // sigma_z ~ z^2 sigma_p / (f b) only for a fronto-parallel rig (this one's baseline has a 20 mm z part:
+    // the ratio is 99.3): a band around 100 that a wrong (say linear in z, ratio 10) growth cannot meet.
+    EXPECT_NEAR(100, far.sigma()[2] / near.sigma()[2], 5);
     MonteCarloPropagator::Params mp;
     mp.numSamples = 2000;
     for (const Ptr<ErrorPropagator>& m : {Ptr<ErrorPropagator>(UnscentedPropagator::create()),
                                           Ptr<ErrorPropagator>(MonteCarloPropagator::create(mp))})
     {
-        const PointUncertainty u = m->propagatePoint(tri, pixelsOf(*rig, Vec3d(0, 0, 30000)), e);
+        const PointUncertainty u = m->propagatePoint(tri, imagePointsOf(*rig, Vec3d(0, 0, 30000)), e);
         if (u.status == STATUS_OK)
+        {
             EXPECT_TRUE(checkRange(Mat(u.covariance)) && u.covariance(2, 2) > 0) << m->getDefaultName();
+        }
     }
 }
 
@@ -76,7 +68,7 @@ TEST(StereoUncertainty_EdgeCases, sigmaP100px)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
     const Ptr<Triangulator> tri = Triangulator::create(rig);
-    const Mat p = pixelsOf(*rig, Vec3d(0, 0, 2000));
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
     InputErrors one, hundred;
     one.imagePointCov = Mat(1, 1, CV_64F, Scalar(1.0));
     hundred.imagePointCov = Mat(1, 1, CV_64F, Scalar(1e4));
@@ -91,7 +83,9 @@ TEST(StereoUncertainty_EdgeCases, sigmaP100px)
     {
         const PointUncertainty u = m->propagatePoint(tri, p, hundred);
         if (u.status == STATUS_OK)
+        {
             EXPECT_TRUE(checkRange(Mat(u.covariance)) && checkRange(Mat(u.mean))) << m->getDefaultName();
+        }
     }
 }
 
@@ -101,7 +95,7 @@ TEST(StereoUncertainty_EdgeCases, singularImageCovAndFixedCalibrationParameters)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
     const Ptr<Triangulator> tri = Triangulator::create(rig);
-    const Mat p = pixelsOf(*rig, Vec3d(50, 0, 2000));
+    const Mat p = imagePointsOf(*rig, Vec3d(50, 0, 2000));
     InputErrors e;
     e.imagePointCov = Mat::diag((Mat_<double>(4, 1) << 1, 1, 0, 1));
     try
@@ -130,7 +124,7 @@ TEST(StereoUncertainty_EdgeCases, nanAndInfInEveryArrayInput)
     const Mat K = rig->cameraMatrix(0), D = rig->distCoeffs(0), K1 = rig->cameraMatrix(1), D1 = rig->distCoeffs(1);
     Mat R, T;
     rig->getPose(1, R, T);
-    const Mat good = pixelsOf(*rig, Vec3d(0, 0, 2000));
+    const Mat good = imagePointsOf(*rig, Vec3d(0, 0, 2000));
     for (const double bad : {kNan, kInf})
     {
         // point inputs: a status
@@ -150,7 +144,7 @@ TEST(StereoUncertainty_EdgeCases, nanAndInfInEveryArrayInput)
         estimateStereoPointUncertainty(K, D, K1, D1, R, T, p1, p2, Mat(1, 1, CV_64F, Scalar(1.0)), noArray(), X, C, S);
         EXPECT_EQ(STATUS_INVALID_INPUT, S.at<int>(0));
         Mat pix, st;
-        rig->project(0, (Mat_<double>(1, 3) << 0, bad, 1000), pix, st);
+        rig->project(0, Mat((Mat_<double>(1, 3) << 0, bad, 1000)), pix, st);
         EXPECT_EQ(STATUS_INVALID_INPUT, st.at<int>(0));
         // everything else: an exception naming the argument
         Mat Kb = K.clone(), Db = D.clone(), Tb = T.clone();
@@ -178,7 +172,7 @@ TEST(StereoUncertainty_EdgeCases, nanAndInfInEveryArrayInput)
         EXPECT_THROW(LinearizationPropagator::create()->propagatePoint(Triangulator::create(rig), pts, InputErrors()),
                      cv::Exception);
         EXPECT_THROW(LinearizationPropagator::create()->propagatePoint(Triangulator::create(rig), good, InputErrors(),
-                                                                        (Mat_<double>(1, 3) << 0, 0, bad)),
+                                                                        Mat((Mat_<double>(1, 3) << 0, 0, bad))),
                      cv::Exception);
     }
 }

@@ -70,19 +70,7 @@ Ptr<ImageFormationModel> affineRig()
     return makePtr<AffineRig>(Matx23d(100, 0, 10, 0, 100, 0), Matx23d(90, 5, -30, 3, 100, 2), Vec4d(320, 240, 300, 250));
 }
 
-//! Stacked image points of X in every view; asserts every view sees it.
-Mat imagePointsOf(const ImageFormationModel& model, const Vec3d& X)
-{
-    Mat p(1, 2 * model.numViews(), CV_64F);
-    for (int i = 0; i < model.numViews(); ++i)
-    {
-        Vec2d q;
-        CV_Assert(model.projectPoint(i, X, q) == STATUS_OK);
-        p.at<double>(2 * i) = q[0];
-        p.at<double>(2 * i + 1) = q[1];
-    }
-    return p;
-}
+using su_test::imagePointsOf;
 
 double maxAbs(const Mat& a) { return cv::norm(a, NORM_INF); }
 

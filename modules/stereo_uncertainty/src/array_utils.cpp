@@ -93,6 +93,8 @@ Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
         }
     Mat sym = 0.5 * (c + c.t());
     const int na = (int)active.size();
+    if (na == 0)
+        return sym;  // all variances zero (e.g. no calibration error): nothing is random, nothing more to check
     Eigen::MatrixXd corr(na, na);
     for (int a = 0; a < na; ++a)
         for (int b = 0; b < na; ++b)

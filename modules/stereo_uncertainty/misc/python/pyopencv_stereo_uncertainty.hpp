@@ -16,6 +16,9 @@ typedef UnscentedPropagator::Params UnscentedPropagator_Params;
 typedef MonteCarloPropagator::Params MonteCarloPropagator_Params;
 typedef PointSamplingPropagator::Params PointSamplingPropagator_Params;
 typedef MeasurementPropagator::Params MeasurementPropagator_Params;
+typedef RigDesign::Params RigDesign_Params;
+typedef EndoscopeDesign::Params EndoscopeDesign_Params;
+typedef DesignOptimizer::Params DesignOptimizer_Params;
 }  // namespace stereo_uncertainty
 }  // namespace cv
 #endif

@@ -204,13 +204,15 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
                 su.writeCalibration(path, calibration)
                 back = su.readCalibration(path)
                 self.assertEqual(back.model.paramNames(), model.paramNames(), name)
-                np.testing.assert_array_equal(back.model.getParams(), model.getParams(), err_msg=name)
+                # The rotation goes through the file as a matrix and back through Rodrigues: a few ulps.
+                np.testing.assert_allclose(back.model.getParams(), model.getParams(), rtol=1e-12, atol=1e-15,
+                                           err_msg=name)
                 np.testing.assert_array_equal(back.paramCovariance, calibration.paramCovariance, err_msg=name)
                 np.testing.assert_array_equal(back.imagePointCovariance, calibration.imagePointCovariance,
                                               err_msg=name)
                 image_points = stacked_image_points(model, WORLD_POINTS)
-                np.testing.assert_array_equal(stacked_image_points(back.model, WORLD_POINTS), image_points,
-                                              err_msg=name)
+                np.testing.assert_allclose(stacked_image_points(back.model, WORLD_POINTS), image_points,
+                                           rtol=1e-12, atol=1e-9, err_msg=name)
             self.assertEqual(sorted(os.listdir(directory)), ["rig.json", "rig.xml", "rig.yml"])
             with self.assertRaises(cv.error):
                 su.writeCalibration(os.path.join(directory, "no-such-dir", "rig.yml"), calibration)

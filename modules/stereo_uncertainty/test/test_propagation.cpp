@@ -673,7 +673,10 @@ TEST(StereoUncertainty_Propagation, psdCheckOfMixedScaleCovarianceIsScaleInvaria
     const int fx = (int)(std::find(names.begin(), names.end(), "view1.fx") - names.begin());
     const int rx = (int)(std::find(names.begin(), names.end(), "view1.rx") - names.begin());
     ASSERT_LT(rx, (int)names.size());
-    const Mat good = su_test::rigCalibrationCov(*rig);
+    // sigma(fx) = 10 px (0.24% of fx, a mediocre calibration) beside rotation variances of 1e-8 rad^2: the
+    // check relative to max|Sigma| (before #10) let both bad matrices below pass, 1e-12 * 100 px^2 * n > 1e-9.
+    Mat good = su_test::rigCalibrationCov(*rig);
+    good.at<double>(fx, fx) = 100;
     Mat negative = good.clone(), overCorrelated = good.clone();
     negative.at<double>(rx, rx) = -1e-9;
     overCorrelated.at<double>(fx, rx) = overCorrelated.at<double>(rx, fx) =

@@ -241,6 +241,90 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
         self.assertGreater(u.skewness, 1.5)
         self.assertLess(u.pointSkewness, 0.3)
 
+    def test_designEvaluationFromPython(self):
+        """Design mode from Python: the rig design's variables, a working volume, evaluateDesign() (the criterion is
+        the maximum of the per-point sigma_z that LinearizationPropagator gives on the design's model, as in C++), and
+        a wider baseline lowering the far points' sigma_z, as triangulation geometry says it must."""
+        su = cv.stereo_uncertainty
+        design = su.RigDesign.create()
+        names = design.variableNames()
+        self.assertEqual(names[design.variableIndex("toe_in")], "toe_in")
+        self.assertEqual(len(design.variableUnits()), len(names))
+        volume = su.workingVolumeGrid((-80.0, -80.0, 1000.0), (80.0, 80.0, 3000.0), (2, 2, 3))
+        self.assertEqual(volume.shape, (12, 3))
+        errors = su.InputErrors()
+        errors.imagePointCov = np.array([[1.0]])
+        criterion = su.DesignCriterion()
+        self.assertEqual(criterion.quantity, su.DESIGN_SIGMA_Z)
+        evaluation = su.evaluateDesign(design, volume, criterion, errors)
+        self.assertEqual(evaluation.violations, su.DESIGN_FEASIBLE, evaluation.reason)
+        self.assertEqual(su.designViolationNames(evaluation.violations), "feasible")
+        values = evaluation.pointValues.ravel()
+        self.assertEqual(evaluation.value, values.max())
+        model = design.createModel()
+        triangulator = su.Triangulator.create(model, errors.imagePointCov)
+        linear = su.LinearizationPropagator.create()
+        for j in range(volume.shape[0]):
+            image_points = stacked_image_points(model, volume[j:j + 1])
+            u = linear.propagatePoint(triangulator, image_points, errors, volume[j:j + 1])
+            self.assertEqual(u.status, su.STATUS_OK)
+            # The same linearization in the same order: equal to a few ulps (the C++ test's bound, 1e-12 relative).
+            self.assertAlmostEqual(values[j], np.sqrt(np.asarray(u.covariance)[2, 2]), delta=1e-12 * values[j])
+        # A 1.5x baseline, toed in to the same convergence distance, on the far half of the volume (the wider rig
+        # loses the near corners from its common field): sigma_z ~ z^2 sigma_p / (f b), so the maximum scales by
+        # ~1/1.5; the toe-in and the off-axis corners move the ratio by well under 0.03.
+        far = su.workingVolumeGrid((-80.0, -80.0, 2000.0), (80.0, 80.0, 3000.0), (2, 2, 2))
+        variables = design.getVariables().copy()
+        b, t = design.variableIndex("baseline"), design.variableIndex("toe_in")
+        variables[b] *= 1.5
+        variables[t] = np.arctan(1.5 * np.tan(variables[t]))
+        wider = design.withVariables(variables)
+        self.assertEqual(wider.getVariables()[b], 1.5 * design.getParams().baseline)
+        narrow_far = su.evaluateDesign(design, far, criterion, errors)
+        wider_far = su.evaluateDesign(wider, far, criterion, errors)
+        self.assertEqual(wider_far.violations, su.DESIGN_FEASIBLE, wider_far.reason)
+        self.assertAlmostEqual(wider_far.value / narrow_far.value, 1 / 1.5, delta=0.03)
+        # The near corner is outside the wider rig's second image, and the evaluation says so (a value, not an error).
+        wider_all = su.evaluateDesign(wider, volume, criterion, errors)
+        self.assertEqual(wider_all.violations, su.DESIGN_NOT_VISIBLE)
+        self.assertIn("outside the image of view1", wider_all.reason)
+        with self.assertRaises(cv.error):
+            su.evaluateDesign(design, np.zeros((0, 3)), criterion, errors)
+
+    def test_errorBudgetFromPython(self):
+        """computeErrorBudget() from Python on the paper rig with calibration error: the groups' variances plus the
+        correlation term are the total, and the total is linearization's variance of x, y, z."""
+        su = cv.stereo_uncertainty
+        model = paper_rig()
+        names = model.paramNames()
+        params = model.getParams().ravel()
+        sigmas = np.zeros(len(names))
+        for i, name in enumerate(names):
+            field = name.split(".", 1)[1]
+            if field in ("fx", "fy"):
+                sigmas[i] = 1e-3 * params[i]
+            elif field in ("cx", "cy"):
+                sigmas[i] = 0.5
+            elif name.startswith("view1.") and field in ("rx", "ry", "rz"):
+                sigmas[i] = 1e-4
+        errors = su.InputErrors()
+        errors.imagePointCov = np.array([[0.25]])
+        errors.paramCov = np.diag(sigmas ** 2)
+        triangulator = su.Triangulator.create(model, errors.imagePointCov)
+        X = WORLD_POINTS[:1]
+        budget = su.computeErrorBudget(triangulator, X, errors)
+        self.assertEqual(budget.status, su.STATUS_OK)
+        self.assertEqual(list(budget.outputs), ["x", "y", "z"])
+        self.assertIn("view0.image", budget.groups)
+        self.assertIn("view1.intrinsics", budget.groups)
+        total = budget.total.ravel()
+        parts = budget.variances.sum(axis=0) + budget.correlation.ravel()
+        np.testing.assert_allclose(parts, total, rtol=1e-12)
+        u = su.LinearizationPropagator.create().propagatePoint(triangulator, stacked_image_points(model, X),
+                                                              errors, X)
+        np.testing.assert_allclose(total, np.diag(np.asarray(u.covariance)), rtol=1e-9)
+        self.assertEqual(budget.sensitivities.shape, (len(budget.inputs), 3))
+
     def test_unknownBuiltinModelRaises(self):
         with self.assertRaises(cv.error) as ctx:
             cv.stereo_uncertainty.builtinModel("no-such-model")

@@ -33,7 +33,11 @@ w = max(rows, key=lambda r: float(r["optimized"]))
 print("%s,%s,%s %.17g" % (w["x"], w["y"], w["z"], j["after"]["criterion"]))
 PY
 read -r WORST CRIT <"$WORK/worst.txt"
-"$TOOL" point --calib "$WORK/rig_opt.yml" --point "$WORST" --sigma-p 0.5 --method linear --output "$WORK/opt_point.json" >/dev/null
+"$TOOL" point --calib "$WORK/rig_opt.yml" --point "$WORST" --sigma-p 0.5 --method linear --output "$WORK/opt_point.json" \
+  >"$WORK/opt_point.txt"
+# The design's lengths are mm, and the written calibration says so (its unit node).
+grep -q "^point (.*) mm on .*rig_opt.yml" "$WORK/opt_point.txt" && pass "--model-output states its unit (mm)" \
+  || fail "--model-output: unit not stated: $(head -1 "$WORK/opt_point.txt")"
 python3 -c "
 import json; s = json.load(open('$WORK/opt_point.json'))['methods']['linear']['sigma'][2]
 assert abs(s - $CRIT) <= 1e-6 * $CRIT, (s, $CRIT)" && pass "--model-output is the optimized system" \

@@ -387,6 +387,7 @@ int cmdDesign(int argc, char** argv)
             throw UsageError("--model-output: " + mo + " must be a .yml, .json or .xml file");
         Calibration optimized;
         optimized.model = r.design->createModel();
+        optimized.unit = "mm";  // the design variables' lengths are mm (variableUnits())
         writeCalibration(mo, optimized);  // itself written to a temporary file and renamed
     }
     if (opts.has("maps-output"))

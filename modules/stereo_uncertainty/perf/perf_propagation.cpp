@@ -6,7 +6,8 @@
 // the DLT's per point). Linearization and the UT run point by point on one thread (propagatePoint, which
 // triangulates the point too) through the DLT reference's 2*10^4 noisy points of the paper rig, without and
 // with calibration error (a dense diagonal Sigma_k on all 24 parameters: 1e-3 relative, 1e-3 absolute on the
-// zero ones); Monte Carlo runs 10^5 samples of one point (0, 0, 2000) mm, on 1 and 2 threads (wall time).
+// zero ones); Monte Carlo runs 10^5 samples of one point (0, 0, 2000) mm, on 1 and 2 threads (wall time), and
+// propagateBatch() the linearization and the UT over 4000 points on 1 and 2 threads (wall time).
 // The second argument is the triangulation solver (0 fixed-size, 1 cv::LMSolver).
 #include "perf_dlt_reference.hpp"
 
@@ -101,6 +102,31 @@ void BM_MonteCarloPropagator_point100k(benchmark::State& state)
 }
 BENCHMARK(BM_MonteCarloPropagator_point100k)->ArgNames({"threads", "solver"})->ArgsProduct({{1, 2}, {0, 1}})
     ->UseRealTime()->Unit(benchmark::kMillisecond);
+
+/** propagateBatch() over the first 4000 reference points (cv::parallel_for_ over the rows); range(0): threads,
+range(1): method (0 linearization, 1 UT), no calibration error, fixed-size solver. Wall time against the DLT's
+wall time, so that threads:2 / threads:1 is the scaling on this machine (noisy when it is shared). */
+void BM_propagateBatch(benchmark::State& state)
+{
+    const Mat P = rigReference().P.rowRange(0, 4000);
+    const InputErrors errors = rigErrors(false);
+    const Ptr<Triangulator> tri = rigTriangulator(SOLVER_FIXED_SIZE);
+    const Ptr<ErrorPropagator> prop = state.range(1) == 0 ? Ptr<ErrorPropagator>(LinearizationPropagator::create())
+                                                          : Ptr<ErrorPropagator>(UnscentedPropagator::create());
+    DltReference dlt(true);
+    setNumThreads((int)state.range(0));
+    Mat means, covs, status;
+    for (auto _ : state)
+    {
+        prop->propagateBatch(tri, P, errors, means, covs, noArray(), status);
+        benchmark::DoNotOptimize(covs.data);
+    }
+    setNumThreads(-1);
+    dlt.report(state, state.iterations() * P.rows);
+    state.counters["failed"] = P.rows - countNonZero(status == STATUS_OK);
+}
+BENCHMARK(BM_propagateBatch)->ArgNames({"threads", "method"})->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -100,10 +100,23 @@ Mat checkCovariance(InputArray A, int n, const char* what, bool definite)
         for (int b = 0; b < na; ++b)
             corr(a, b) = sym.at<double>(active[a], active[b]) /
                          (std::sqrt(sym.at<double>(active[a], active[a])) * std::sqrt(sym.at<double>(active[b], active[b])));
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(corr, Eigen::EigenvaluesOnly);
-    const double minEig = na > 0 ? es.eigenvalues()(0) : 0.0;
     // The eigenvalues of a correlation matrix lie in [0, na]; rounding moves them by a few ulps of na.
     const double tol = 1e-12 * std::max(na, 1);
+    // The usual, clearly definite matrix first, by a Cholesky factorization (several times cheaper than the
+    // eigenvalues): corr - margin I factorizing means a smallest eigenvalue above margin less the factorization's
+    // backward error (below na^2 eps |corr|, |corr| <= na), so above tol: the verdict of the eigenvalue test.
+    // Otherwise the smallest eigenvalue decides (and goes into the message).
+    const double margin = 2 * tol + 4.0 * na * na * na * DBL_EPSILON;
+    bool diagonal = true;  // corr = I, all eigenvalues 1
+    for (int a = 0; a < na && diagonal; ++a)
+        for (int b = 0; b < a && diagonal; ++b)
+            diagonal = corr(a, b) == 0;
+    if (diagonal)
+        return sym;
+    if (Eigen::LLT<Eigen::MatrixXd>(corr - margin * Eigen::MatrixXd::Identity(na, na)).info() == Eigen::Success)
+        return sym;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(corr, Eigen::EigenvaluesOnly);
+    const double minEig = na > 0 ? es.eigenvalues()(0) : 0.0;
     if (definite ? !(minEig > tol) : !(minEig >= -tol))
         CV_Error(Error::StsBadArg, format("%s must be positive %s, the smallest eigenvalue of its correlation matrix "
                                           "is %g", what, kind, minEig));
@@ -152,6 +165,18 @@ Mat squareRoot(const Mat& S)
     for (int a = 0; a < m; ++a)
         for (int b = 0; b < m; ++b)
             B(a, b) = S.at<double>(idx[a], idx[b]);
+    Mat L = Mat::zeros(n, n, CV_64F);
+    bool diagonal = true;
+    for (int a = 0; a < m && diagonal; ++a)
+        for (int b = 0; b < m && diagonal; ++b)
+            diagonal = a == b || B(a, b) == 0;
+    if (diagonal)
+    {
+        // The Cholesky factor of a diagonal matrix, as the factorization below computes it: sqrt of each pivot.
+        for (int a = 0; a < m; ++a)
+            L.at<double>(idx[a], idx[a]) = std::sqrt(B(a, a));
+        return L;
+    }
     Eigen::MatrixXd Lb;
     Eigen::LLT<Eigen::MatrixXd> llt(B);
     if (llt.info() != Eigen::Success)
@@ -168,7 +193,6 @@ Mat squareRoot(const Mat& S)
         Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B);
         Lb = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
     }
-    Mat L = Mat::zeros(n, n, CV_64F);
     for (int a = 0; a < m; ++a)
         for (int b = 0; b < m; ++b)
             L.at<double>(idx[a], idx[b]) = Lb(a, b);

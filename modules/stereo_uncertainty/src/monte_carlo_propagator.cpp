@@ -31,20 +31,18 @@ private:
     int blockSize_;
 };
 
-/** out = mean + L x for a square L (no temporaries: this runs once per Monte Carlo sample). L is the Cholesky
+/** out = mean + L x for a square n x n L (raw buffers: this runs once per Monte Carlo sample). L is the Cholesky
 factor in the usual case but may be full (the eigen fallback of squareRoot), so every column is used. */
-void lowerTriangularAffine(const Mat& mean, const Mat& L, const Mat& x, Mat& out)
+void affine(const double* mean, const Mat& L, const double* x, double* out)
 {
     const int n = L.rows;
-    out.create(n, 1, CV_64F);
-    const double* xv = x.ptr<double>();
     for (int i = 0; i < n; ++i)
     {
         const double* l = L.ptr<double>(i);
-        double acc = mean.at<double>(i);
+        double acc = mean[i];
         for (int j = 0; j < n; ++j)
-            acc += l[j] * xv[j];
-        out.at<double>(i) = acc;
+            acc += l[j] * x[j];
+        out[i] = acc;
     }
 }
 
@@ -76,8 +74,12 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
     const int firstBlock = first / blockSize_, lastBlock = (first + count - 1) / blockSize_;
     const Mat& Lp = prob_.sqrtCovP();
     const Mat& Lk = prob_.sqrtCovKActive();
+    const int mp = Lp.rows, mk = Lk.rows;
+    const double *meanP = prob_.meanP().ptr<double>(), *meanK = mk > 0 ? prob_.meanKActive().ptr<double>() : 0;
     parallel_for_(Range(firstBlock, lastBlock + 1), [&](const Range& r) {
-        Mat xp(Lp.rows, 1, CV_64F), xk(Lk.rows, 1, CV_64F), p, k;
+        // Per thread: the standard normal draws and the sample (p, k) in stack buffers, one model for drawn calibrations.
+        AutoBuffer<double, 64> buf(2 * (mp + mk));
+        double *xp = buf.data(), *xk = xp + mp, *p = xk + mk, *k = p + mp;
         PointSetProblem::CalibrationSample calibration(prob_);
         AutoBuffer<double, 48> y(d);
         for (int b = r.start; b < r.end; ++b)
@@ -89,15 +91,15 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
                 if (s >= first + count)
                     break;
                 // Always draw, so that sample s has the same value whatever range is requested.
-                for (int a = 0; a < xp.rows; ++a)
-                    xp.at<double>(a) = rng.gaussian(1.0);
-                for (int a = 0; a < xk.rows; ++a)
-                    xk.at<double>(a) = rng.gaussian(1.0);
+                for (int a = 0; a < mp; ++a)
+                    xp[a] = rng.gaussian(1.0);
+                for (int a = 0; a < mk; ++a)
+                    xk[a] = rng.gaussian(1.0);
                 if (s < first)
                     continue;
-                lowerTriangularAffine(prob_.meanP(), Lp, xp, p);
-                if (xk.rows > 0)
-                    lowerTriangularAffine(prob_.meanKActive(), Lk, xk, k);
+                affine(meanP, Lp, xp, p);
+                if (mk > 0)
+                    affine(meanK, Lk, xk, k);
                 ok[s - first] = prob_.evaluate(p, k, y.data(), calibration) == STATUS_OK &&
                                 g.value(y.data(), Y.ptr<double>(s - first)) == STATUS_OK;
             }

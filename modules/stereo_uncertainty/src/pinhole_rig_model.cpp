@@ -348,30 +348,65 @@ void checkImageSize(const Size& s, const String& name)
                                           s.height));
 }
 
-//! The views' derived quantities, from their parameters.
-View makeView(const ViewParams& p, int offset)
+//! The derived quantities of the distortion coefficients p.k (flags, fold radius, tilt matrices).
+void deriveDistortion(const ViewParams& p, View& V)
 {
-    View V;
-    V.p = p;
-    V.offset = offset;
     V.rational = p.k[5] != 0 || p.k[6] != 0 || p.k[7] != 0;
     V.tilted = p.k[12] != 0 || p.k[13] != 0;
     V.nonRadial = p.k[2] != 0 || p.k[3] != 0 || p.k[8] != 0 || p.k[9] != 0 || p.k[10] != 0 || p.k[11] != 0;
     bool radialMayFold = false;
     V.foldR2 = radialFoldR2(p.k, V.foldRd, radialMayFold);
     V.checkFold = V.nonRadial || radialMayFold;
+    tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
+}
+
+//! The derived quantities of the rotation vector p.rvec: R and dR/dr.
+void deriveRotation(const ViewParams& p, View& V)
+{
     Matx33d R;
     Matx<double, 3, 9> dRdr;
     Rodrigues(p.rvec, R, dRdr);  // dRdr(k, 3*i + j) = dR(i,j)/dr_k
     V.R = R;
     for (int k = 0; k < 3; ++k)
         V.dR[k] = Matx33d(&dRdr.val[9 * k]);
-    V.centre = -(R.t() * p.t);
+}
+
+//! What depends on R and t, and on the focal lengths.
+void derivePose(const ViewParams& p, View& V)
+{
+    V.centre = -(V.R.t() * p.t);
     for (int k = 0; k < 3; ++k)
         V.dCentre[k] = -(V.dR[k].t() * p.t);
-    tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
     V.undistortTol = kUndistortTolPx / std::max(p.fx, p.fy);
+}
+
+//! The views' derived quantities, from their parameters.
+View makeView(const ViewParams& p, int offset)
+{
+    View V;
+    V.p = p;
+    V.offset = offset;
+    deriveDistortion(p, V);
+    deriveRotation(p, V);
+    derivePose(p, V);
     return V;
+}
+
+/** V with the parameters p: makeView(p, V.offset), recomputing only the derived quantities whose parameters
+changed (the drawn calibrations of the propagators change a few parameters at a time, one per sigma point of
+the UT); the same values, as each is the same function of the same parameters. */
+void updateView(const ViewParams& p, View& V)
+{
+    const bool distortion = !std::equal(p.k, p.k + kMaxDistCoeffs, V.p.k);
+    const bool rotation = p.rvec != V.p.rvec;
+    const bool pose = rotation || p.t != V.p.t || p.fx != V.p.fx || p.fy != V.p.fy;
+    V.p = p;
+    if (distortion)
+        deriveDistortion(p, V);
+    if (rotation)
+        deriveRotation(p, V);
+    if (pose)
+        derivePose(p, V);
 }
 
 //! The entries of an array of arrays (vector<Mat>, vector<Vec3d>, vector<Matx33d>, ...), as matrices.
@@ -549,7 +584,7 @@ public:
                         return false;
             p.rvec = Vec3d(a[5 + p.numDist], a[6 + p.numDist], a[7 + p.numDist]);
             p.t = Vec3d(a[8 + p.numDist], a[9 + p.numDist], a[10 + p.numDist]);
-            V = makeView(p, V.offset);
+            updateView(p, V);
         }
         return true;
     }

@@ -2,7 +2,6 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 #include "precomp.hpp"
 #include "array_utils.hpp"
-#include "in_place_params.hpp"
 #include "point_set_problem.hpp"
 #include "triangulation_solver.hpp"
 
@@ -19,6 +18,8 @@ static Mat stackedImagePointCov(const Mat& cov, int N, int M)
     if (M > 1 && cov.rows == n && cov.cols == n)
         return checkCovariance(cov, n, "errors.imagePointCov", true);
     const Mat block = expandImagePointCov(cov, N, "errors.imagePointCov");
+    if (M == 1)
+        return block;  // a new matrix (expandImagePointCov() converts or builds it)
     Mat full = Mat::zeros(n, n, CV_64F);
     for (int j = 0; j < M; ++j)
         block.copyTo(full(Rect(2 * N * j, 2 * N * j, 2 * N, 2 * N)));
@@ -47,11 +48,22 @@ static Mat imagePointCovOf(const Triangulator& tri, const InputErrors& errors)
 
 void PointSetProblem::validate(const Triangulator& tri, int numPoints, const InputErrors& errors)
 {
+    Mat covP, biasP, covK;
+    validate(tri, numPoints, errors, covP, biasP, covK);
+}
+
+void PointSetProblem::validate(const Triangulator& tri, int numPoints, const InputErrors& errors, Mat& covP,
+                               Mat& biasP, Mat& covK)
+{
     const int N = tri.getModel()->numViews(), np = tri.getModel()->numParams();
-    stackedImagePointCov(imagePointCovOf(tri, errors), N, numPoints);
-    stackedImagePointBias(errors.imagePointBias, N, numPoints);
-    if (!errors.paramCov.empty())
-        checkCovariance(errors.paramCov, np, "errors.paramCov", false);
+    // An empty errors.imagePointCov is the triangulator's, checked by Triangulator::create().
+    const TriangulatorInternals t = triangulatorInternals(tri);
+    if (errors.imagePointCov.empty() && t.imagePointCov && numPoints == 1)
+        covP = *t.imagePointCov;
+    else
+        covP = stackedImagePointCov(imagePointCovOf(tri, errors), N, numPoints);
+    biasP = stackedImagePointBias(errors.imagePointBias, N, numPoints);
+    covK = errors.paramCov.empty() ? Mat() : checkCovariance(errors.paramCov, np, "errors.paramCov", false);
     if (!errors.paramBias.empty())
     {
         const Mat b = toColumnVector(errors.paramBias, "errors.paramBias");
@@ -80,21 +92,24 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
         for (int c = 0; c < 2 * N_; ++c)
             if (!std::isfinite(P.at<double>(i, c)))
                 CV_Error(Error::StsBadArg, format("imagePoints must be finite, entry (%d,%d) is %g", i, c, P.at<double>(i, c)));
-    validate(*triangulator, M_, errors);
+    validate(*triangulator, M_, errors, covP_, biasP_, covK_);
     pBar_ = P.reshape(1, 2 * N_ * M_).clone();
-    covP_ = stackedImagePointCov(imagePointCovOf(*triangulator, errors), N_, M_);
-    biasP_ = stackedImagePointBias(errors.imagePointBias, N_, M_);
     meanP_ = pBar_ + biasP_;
-    sqrtCovP_ = squareRoot(covP_);
+    // One point with the triangulator's own Sigma_p (the usual call): its square root is the triangulator's.
+    const TriangulatorInternals t = triangulatorInternals(*triangulator);
+    const bool triangulatorCov = t.imagePointCov && covP_.size() == t.imagePointCov->size() &&
+                                 std::equal(covP_.begin<double>(), covP_.end<double>(), t.imagePointCov->begin<double>());
+    sqrtCovP_ = triangulatorCov ? *t.sqrtImagePointCov : squareRoot(covP_);
 
     Mat k0;
     model_->getParams(k0);
     biasK_ = errors.paramBias.empty() ? Mat::zeros(np_, 1, CV_64F) : toColumnVector(errors.paramBias, "errors.paramBias");
     kMean_ = k0 + biasK_;
-    hasK_ = !errors.paramCov.empty() || countNonZero(biasK_ != 0) > 0;
-    covK_ = errors.paramCov.empty() ? Mat::zeros(np_, np_, CV_64F)
-                                    : checkCovariance(errors.paramCov, np_, "errors.paramCov", false);
-    for (int i = 0; i < np_; ++i)
+    const bool biasedK = std::any_of(biasK_.ptr<double>(), biasK_.ptr<double>() + np_, [](double b) { return b != 0; });
+    hasK_ = !errors.paramCov.empty() || biasedK;
+    if (covK_.empty() && hasK_)
+        covK_ = Mat::zeros(np_, np_, CV_64F);
+    for (int i = 0; i < covK_.rows; ++i)
         if (covK_.at<double>(i, i) > 0)
             active_.push_back(i);
     const int mk = (int)active_.size();
@@ -109,9 +124,9 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
     sqrtCovK_ = mk > 0 ? squareRoot(covKActive) : Mat(0, 0, CV_64F);
 
     cost_ = tri_->getCost();
-    whiten_ = whitener(tri_->getImagePointCov());
+    whiten_ = t.whiten ? *t.whiten : detail::whitener(tri_->getImagePointCov());
     triSettings_ = solverSettings(tri_->getParams());
-    meanModel_ = countNonZero(biasK_ != 0) > 0 ? model_->withParams(kMean_) : model_;
+    meanModel_ = biasedK ? model_->withParams(kMean_) : model_;
 
     // The nominal estimate T(p-bar, k-bar): the linearization point and the start of every other solve.
     nominal_.create(M_, 3, CV_64F);
@@ -130,15 +145,18 @@ PointSetProblem::CalibrationSample::CalibrationSample(const PointSetProblem& pro
     : prob_(problem), k_(problem.kMean_.ptr<double>(), problem.kMean_.ptr<double>() + problem.np_)
 {
     if (const InPlaceParams* m = dynamic_cast<const InPlaceParams*>(problem.model_.get()))
+    {
         model_ = m->copyForUpdates();
+        inPlace_ = dynamic_cast<InPlaceParams*>(model_.get());
+    }
 }
 
-const ImageFormationModel* PointSetProblem::CalibrationSample::at(const Mat& kActive)
+const ImageFormationModel* PointSetProblem::CalibrationSample::at(const double* kActive)
 {
     for (size_t a = 0; a < prob_.active_.size(); ++a)
-        k_[prob_.active_[a]] = kActive.at<double>((int)a);
-    if (InPlaceParams* m = dynamic_cast<InPlaceParams*>(model_.get()))
-        return m->assignParams(k_.data()) ? model_.get() : 0;
+        k_[prob_.active_[a]] = kActive[a];
+    if (inPlace_)
+        return inPlace_->assignParams(k_.data()) ? model_.get() : 0;
     try
     {
         model_ = prob_.model_->withParams(Mat(k_));
@@ -150,7 +168,7 @@ const ImageFormationModel* PointSetProblem::CalibrationSample::at(const Mat& kAc
     return model_.get();
 }
 
-int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y, CalibrationSample& sample) const
+int PointSetProblem::evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample) const
 {
     const ImageFormationModel* model = meanModel_.get();
     if (!active_.empty() && !(model = sample.at(kActive)))
@@ -159,7 +177,7 @@ int PointSetProblem::evaluate(const Mat& p, const Mat& kActive, double* y, Calib
     {
         const Vec3d x0(nominal_.at<double>(j, 0), nominal_.at<double>(j, 1), nominal_.at<double>(j, 2));
         Vec3d x;
-        const int st = triangulatePointWith(*model, cost_, whiten_, triSettings_, p.ptr<double>() + 2 * N_ * j, x, &x0);
+        const int st = triangulatePointWith(*model, cost_, whiten_, triSettings_, p + 2 * N_ * j, x, &x0);
         if (st != STATUS_OK)
             return st;
         y[3 * j] = x[0];

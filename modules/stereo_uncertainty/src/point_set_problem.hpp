@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "in_place_params.hpp"
 #include "triangulation_solver.hpp"
 
 namespace cv {
@@ -53,6 +54,14 @@ public:
     //! Checks `errors` for M points of the triangulator's model; throws naming the field.
     static void validate(const Triangulator& triangulator, int numPoints, const InputErrors& errors);
 
+private:
+    /** validate(), keeping what it computed: Sigma_p and E[p - p-bar] stacked for the M points (2NM x 2NM and
+    2NM x 1), and errors.paramCov checked (empty when it is). */
+    static void validate(const Triangulator& triangulator, int numPoints, const InputErrors& errors, Mat& covP,
+                         Mat& biasP, Mat& covK);
+
+public:
+
     //! The #Status of the nominal triangulation T(p-bar, k-bar).
     int status() const { return status_; }
 
@@ -71,14 +80,15 @@ public:
     const Mat& sqrtCovP() const { return sqrtCovP_; }    //!< lower Cholesky factor of Sigma_p
     const Mat& sqrtCovKActive() const { return sqrtCovK_; }  //!< square root of the active block of Sigma_k
     const Mat& nominal() const { return nominal_; }      //!< M x 3, T(p-bar, k-bar) (when status() is STATUS_OK)
+    const Mat& whitener() const { return whiten_; }      //!< W of the triangulator's Sigma_p (its cost's weights)
 
     class CalibrationSample;
 
-    /** The algorithm T on stacked image points p (2NM x 1) with the active calibration entries kActive
+    /** The algorithm T on stacked image points p (2NM values) with the active calibration entries kActive
     (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. `sample` is the
     calling thread's model for drawn calibrations (unused without calibration error). Returns a #Status (an
     invalid drawn calibration gives STATUS_INVALID_CALIBRATION). */
-    int evaluate(const Mat& p, const Mat& kActive, double* y, CalibrationSample& sample) const;
+    int evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample) const;
 
 private:
     Ptr<Triangulator> tri_;
@@ -103,11 +113,12 @@ class PointSetProblem::CalibrationSample
 public:
     explicit CalibrationSample(const PointSetProblem& problem);
     //! The model with the active entries kActive (the others at k-bar + bias); null where it is not a valid model.
-    const ImageFormationModel* at(const Mat& kActive);
+    const ImageFormationModel* at(const double* kActive);
 
 private:
     const PointSetProblem& prob_;
     Ptr<ImageFormationModel> model_;
+    InPlaceParams* inPlace_ = 0;  // model_ as an InPlaceParams (null for other models)
     std::vector<double> k_;
 };
 

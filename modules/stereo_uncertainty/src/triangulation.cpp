@@ -37,12 +37,14 @@ public:
         cost_ = params.cost == COST_DEFAULT ? (model->hasExplicitForward() ? COST_REPROJECTION : COST_RAY_DISTANCE)
                                             : params.cost;
         whiten_ = detail::whitener(cov);
+        sqrtCov_ = detail::squareRoot(cov);
         settings_ = detail::solverSettings(params);
     }
 
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
     int getCost() const CV_OVERRIDE { return cost_; }
     Mat getImagePointCov() const CV_OVERRIDE { return cov_.clone(); }
+    detail::TriangulatorInternals internals() const { return {&cov_, &whiten_, &sqrtCov_}; }
     Params getParams() const CV_OVERRIDE { return params_; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.Triangulator"; }
 
@@ -57,6 +59,7 @@ private:
     Params params_;
     Mat cov_;     // Sigma_p, 2N x 2N
     Mat whiten_;  // Lp^-1, 2N x 2N lower triangular
+    Mat sqrtCov_;  // detail::squareRoot(cov_), the propagators' Lp
     detail::SolverSettings settings_;  // params_ with the criteria's defaults filled in
 };
 
@@ -166,6 +169,12 @@ int detail::triangulatePointWith(const ImageFormationModel& model, int cost, con
         return accepted;
     worldPoint = x;
     return STATUS_OK;
+}
+
+detail::TriangulatorInternals detail::triangulatorInternals(const Triangulator& triangulator)
+{
+    const TriangulatorImpl* t = dynamic_cast<const TriangulatorImpl*>(&triangulator);
+    return t ? t->internals() : detail::TriangulatorInternals{0, 0, 0};
 }
 
 namespace {

@@ -33,13 +33,52 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-/** x = A^-1 b for a symmetric positive definite 3x3 A by cv::Cholesky (cv::solve's DECOMP_CHOLESKY kernel,
-as Matx::solve calls it, but telling failure: a pivot below DBL_EPSILON) on copies in fixed-size types. */
-inline bool solveCholesky3(Matx33d A, Vec3d b, Vec3d& x)
+/** x = A^-1 b for a symmetric positive definite 3x3 A: cv::Cholesky's algorithm (cv::solve's DECOMP_CHOLESKY
+kernel, as Matx::solve calls it; OpenCV's CholImpl) written out for 3x3, the same operations in the same order
+and so the same result bit for bit (test_triangulation_solver.cpp checks it against cv::Cholesky), without its
+generic loops, HAL dispatch and trace region (~700 instructions per 3x3 solve, most of a Monte Carlo sample's
+solver time). Fails, as cv::Cholesky does, when a pivot is below DBL_EPSILON; reads the lower triangle. */
+inline bool solveCholesky3(const Matx33d& A, const Vec3d& b, Vec3d& x)
 {
-    if (!Cholesky(A.val, 3 * sizeof(double), 3, b.val, sizeof(double), 1))
+    const double eps = std::numeric_limits<double>::epsilon();
+    // L with its reciprocal diagonal, row by row.
+    double s = A(0, 0);
+    if (s < eps)
         return false;
-    x = b;
+    const double d0 = 1. / std::sqrt(s);
+    const double l10 = A(1, 0) * d0;
+    s = A(1, 1);
+    s -= l10 * l10;
+    if (s < eps)
+        return false;
+    const double d1 = 1. / std::sqrt(s);
+    const double l20 = A(2, 0) * d0;
+    s = A(2, 1);
+    s -= l20 * l10;
+    const double l21 = s * d1;
+    s = A(2, 2);
+    s -= l20 * l20;
+    s -= l21 * l21;
+    if (s < eps)
+        return false;
+    const double d2 = 1. / std::sqrt(s);
+    // L y = b, then L^T x = y.
+    double y0 = b[0] * d0;
+    s = b[1];
+    s -= l10 * y0;
+    double y1 = s * d1;
+    s = b[2];
+    s -= l20 * y0;
+    s -= l21 * y1;
+    const double y2 = s * d2;
+    const double x2 = y2 * d2;
+    s = y1;
+    s -= l21 * x2;
+    const double x1 = s * d1;
+    s = y0;
+    s -= l20 * x2;
+    s -= l10 * x1;
+    x = Vec3d(s * d0, x1, x2);
     return true;
 }
 
@@ -76,6 +115,15 @@ public:
 
     //! Whether x lies beyond the start of every ray (in front of every view).
     bool inFrontOfAllViews(const Vec3d& x) const;
+
+    /** COST_REPROJECTION only: residual() now uses `model` (same views and parameter count), without
+    back-projecting again; the rays (midpoint(), inFrontOfAllViews()) stay those of the model of init(). The
+    reprojection residual depends on the model only through projectPoint(), so this is init(model, ...) for it. */
+    void rebindReprojectionModel(const ImageFormationModel& model)
+    {
+        CV_DbgAssert(cost_ == COST_REPROJECTION && model.numViews() == numViews_);
+        model_ = &model;
+    }
 
     int numViews() const { return numViews_; }
     int cost() const { return cost_; }

@@ -65,6 +65,16 @@ parameter sets (the propagators' drawn calibrations) without a Triangulator for 
 int triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten, const SolverSettings& params,
                          const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess);
 
+/** What the module's Triangulator::create() computed once from its Sigma_p: Sigma_p itself, its whitener W
+(whitener()) and its square root (squareRoot()). All null for another implementation of Triangulator. */
+struct TriangulatorInternals
+{
+    const Mat* imagePointCov;
+    const Mat* whiten;
+    const Mat* sqrtImagePointCov;
+};
+TriangulatorInternals triangulatorInternals(const Triangulator& triangulator);
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

@@ -97,23 +97,26 @@ private:
         Mat G(L, q, CV_64F);
         std::vector<int> st(L, STATUS_OK);
         parallel_for_(Range(0, L), [&](const Range& r) {
-            Mat p, kActive;
             detail::PointSetProblem::CalibrationSample calibration(prob);
             AutoBuffer<double, 48> y(3 * prob.numPoints());
+            AutoBuffer<double, 64> p(mp), kActive(mk);
             for (int l = r.start; l < r.end; ++l)
             {
-                p = prob.meanP().clone();
-                kActive = prob.meanKActive().clone();
+                // Sigma point l: the mean, +- scale times column j of the square root (j < mp: of Sigma_p).
+                std::copy(prob.meanP().ptr<double>(), prob.meanP().ptr<double>() + mp, p.data());
+                std::copy(prob.meanKActive().ptr<double>(), prob.meanKActive().ptr<double>() + mk, kActive.data());
                 if (l > 0)
                 {
                     const int j = (l - 1) % m;
                     const double sign = l <= m ? 1.0 : -1.0;
                     if (j < mp)
-                        p += sign * scale * Lp.col(j);
+                        for (int a = 0; a < mp; ++a)
+                            p[a] += sign * scale * Lp.at<double>(a, j);
                     else
-                        kActive += sign * scale * Lk.col(j - mp);
+                        for (int a = 0; a < mk; ++a)
+                            kActive[a] += sign * scale * Lk.at<double>(a, j - mp);
                 }
-                st[l] = prob.evaluate(p, kActive, y.data(), calibration);
+                st[l] = prob.evaluate(p.data(), kActive.data(), y.data(), calibration);
                 if (st[l] == STATUS_OK)
                     st[l] = g.value(y.data(), G.ptr<double>(l));
             }
@@ -124,16 +127,25 @@ private:
                 e.status = st[l];
                 return;
             }
-        Mat mean = Mat::zeros(1, q, CV_64F), cov = Mat::zeros(q, q, CV_64F);
+        // Eq. (13)-(14): the weighted mean and covariance of the mapped sigma points.
+        e.mean = Mat::zeros(q, 1, CV_64F);
+        e.covariance = Mat::zeros(q, q, CV_64F);
+        double* mean = e.mean.ptr<double>();
         for (int l = 0; l < L; ++l)
-            mean += wm[l] * G.row(l);
+            for (int a = 0; a < q; ++a)
+                mean[a] += wm[l] * G.at<double>(l, a);
+        AutoBuffer<double, 48> d(q);
         for (int l = 0; l < L; ++l)
         {
-            const Mat d = G.row(l) - mean;
-            cov += wc[l] * (d.t() * d);
+            for (int a = 0; a < q; ++a)
+                d[a] = G.at<double>(l, a) - mean[a];
+            for (int a = 0; a < q; ++a)
+                for (int b = 0; b <= a; ++b)
+                    e.covariance.at<double>(a, b) += wc[l] * (d[a] * d[b]);
         }
-        e.mean = mean.t();
-        e.covariance = 0.5 * (cov + cov.t());
+        for (int a = 0; a < q; ++a)
+            for (int b = 0; b < a; ++b)
+                e.covariance.at<double>(b, a) = e.covariance.at<double>(a, b);
         // A negative centre weight (lambda < 0, e.g. kappa < 0 with alpha = 1) can make a variance negative: that
         // is a status of its own, not a variance to clamp to 0 (a silent sigma of 0).
         for (int i = 0; i < q; ++i)

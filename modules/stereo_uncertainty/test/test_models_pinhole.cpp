@@ -733,6 +733,50 @@ TEST(StereoUncertainty_PinholeRigModel, withParamsOfOwnParamsIsTheSameModel)
     }
 }
 
+TEST(StereoUncertainty_PinholeRigModel, withParamsRederivesOnlyWhatChangedWithTheSameResult)
+{
+    // withParams() (and the propagators' in-place updates) recompute a view's rotation, distortion fold radius
+    // and tilt only when their parameters changed. For each single parameter changed from k, that model must
+    // equal, bit for bit, the one reached from parameters that all differ (where everything is recomputed):
+    // projections with both Jacobians, and back-projected rays with theirs.
+    RNG rng(12);
+    const Ptr<PinholeRigModel> rig = makeRig({randomView(rng, 14, 0.4), randomView(rng, 5)});
+    Mat k;
+    rig->getParams(k);
+    const int np = k.rows;
+    Mat kAll = k.clone();
+    for (int i = 0; i < np; ++i)
+        kAll.at<double>(i) += 1e-4 * std::max(1.0, std::abs(k.at<double>(i)));
+    const Ptr<ImageFormationModel> allChanged = rig->withParams(kAll);
+    const Vec3d X(100, -50, 1500);
+    for (int i = 0; i < np; ++i)
+    {
+        Mat ki = k.clone();
+        ki.at<double>(i) += 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
+        const Ptr<ImageFormationModel> a = rig->withParams(ki), b = allChanged->withParams(ki);
+        for (int view = 0; view < 2; ++view)
+        {
+            Vec2d qa, qb;
+            Matx23d Ja, Jb;
+            std::vector<double> dka(2 * np), dkb(2 * np);
+            ASSERT_EQ(STATUS_OK, a->projectPoint(view, X, qa, &Ja, dka.data()));
+            ASSERT_EQ(STATUS_OK, b->projectPoint(view, X, qb, &Jb, dkb.data()));
+            EXPECT_EQ(qa, qb) << "parameter " << i << " view " << view;
+            EXPECT_EQ(Ja, Jb) << "parameter " << i << " view " << view;
+            EXPECT_EQ(dka, dkb) << "parameter " << i << " view " << view;
+            Ray ra, rb;
+            Matx<double, 6, 2> Ia, Ib;
+            std::vector<double> rka(6 * np), rkb(6 * np);
+            ASSERT_EQ(STATUS_OK, a->backprojectPoint(view, qa, ra, &Ia, rka.data()));
+            ASSERT_EQ(STATUS_OK, b->backprojectPoint(view, qa, rb, &Ib, rkb.data()));
+            EXPECT_EQ(ra.c, rb.c) << "parameter " << i << " view " << view;
+            EXPECT_EQ(ra.v, rb.v) << "parameter " << i << " view " << view;
+            EXPECT_EQ(Ia, Ib) << "parameter " << i << " view " << view;
+            EXPECT_EQ(rka, rkb) << "parameter " << i << " view " << view;
+        }
+    }
+}
+
 TEST(StereoUncertainty_PinholeRigModel, isInImageUsesPixelCentreConvention)
 {
     const Ptr<PinholeRigModel> rig = paperRig();  // 1600 x 1200

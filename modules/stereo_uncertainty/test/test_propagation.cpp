@@ -374,6 +374,17 @@ TEST(StereoUncertainty_Propagation, calibrationErrorAgreesWithMonteCarloAndCorre
     EXPECT_EQ(0.0, maxAbs(u0.covariance(Rect(3, 0, 3, 3))));
 }
 
+//! A diagonal Sigma_k: 1e-3 relative on every non-zero parameter, 1e-3 absolute on the zero ones.
+Mat relativeParamCov(const ImageFormationModel& model)
+{
+    Mat k;
+    model.getParams(k);
+    Mat sd(k.rows, 1, CV_64F);
+    for (int i = 0; i < k.rows; ++i)
+        sd.at<double>(i) = 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
+    return Mat::diag(sd.mul(sd));
+}
+
 /** dx^/dp and dx^/dk by central differences of the triangulator itself (T as a black box, re-solved for
 each perturbed input from the nominal estimate), and the covariance they give. */
 Mat finiteDifferenceCovariance(const Ptr<Triangulator>& tri, const Mat& p, const InputErrors& errors)
@@ -438,12 +449,7 @@ TEST(StereoUncertainty_LinearizationPropagator, matchesFiniteDifferencesOfTheTri
         const Ptr<ImageFormationModel> model = builtinModel(sys.name);
         InputErrors errors;
         errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(sys.sigma * sys.sigma));
-        Mat k;
-        model->getParams(k);
-        Mat sd(k.rows, 1, CV_64F);
-        for (int i = 0; i < k.rows; ++i)
-            sd.at<double>(i) = 1e-3 * std::max(1.0, std::abs(k.at<double>(i)));
-        errors.paramCov = Mat::diag(sd.mul(sd));
+        errors.paramCov = relativeParamCov(*model);
         for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
         {
             Triangulator::Params tp;
@@ -480,6 +486,35 @@ TEST(StereoUncertainty_LinearizationPropagator, nonZeroResidualUsesTheFullHessia
             p.at<double>(3) -= 3.0;
             const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(tri, p, errors);
             ASSERT_EQ(STATUS_OK, u.status);
+            const Mat expected = finiteDifferenceCovariance(tri, p, errors);
+            EXPECT_LE(maxAbs(Mat(u.covariance) - expected), 1e-5 * maxAbs(expected)) << name << " cost " << cost;
+        }
+    }
+}
+
+TEST(StereoUncertainty_LinearizationPropagator, nonZeroResidualWithCalibrationErrorMatchesFiniteDifferences)
+{
+    // The non-zero-residual path with calibration error: dPhi/dp in closed form for the reprojection cost (Phi
+    // is linear in p there), dPhi/dk by central differences on the model updated in place, for the reprojection
+    // cost without back-projecting again. Checked against the triangulator differentiated numerically, to the
+    // same 1e-5 relative as the zero-residual case above.
+    for (const char* name : {"paper-rig", "paper-endoscope"})
+    {
+        const Ptr<ImageFormationModel> model = builtinModel(name);
+        const bool rig = std::string(name) == "paper-rig";
+        InputErrors errors;
+        errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(rig ? 1.0 : 0.09));
+        errors.paramCov = relativeParamCov(*model);
+        for (int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+        {
+            Triangulator::Params tp;
+            tp.cost = cost;
+            const Ptr<Triangulator> tri = Triangulator::create(model, errors.imagePointCov, tp);
+            Mat p = imagePointsOf(*model, rig ? Vec3d(150, -80, 2200) : Vec3d(-2, 1.5, 22));
+            p.at<double>(1) += rig ? 3.0 : 1.0;  // v1: off the epipolar line
+            p.at<double>(3) -= rig ? 3.0 : 1.0;
+            const PointUncertainty u = LinearizationPropagator::create()->propagatePoint(tri, p, errors);
+            ASSERT_EQ(STATUS_OK, u.status) << name << " cost " << cost;
             const Mat expected = finiteDifferenceCovariance(tri, p, errors);
             EXPECT_LE(maxAbs(Mat(u.covariance) - expected), 1e-5 * maxAbs(expected)) << name << " cost " << cost;
         }

@@ -6,6 +6,8 @@
 // where the cost is undefined instead of failing the point.
 #include "test_precomp.hpp"
 
+#include "triangulation_problem.hpp"
+
 namespace opencv_test {
 namespace {
 
@@ -70,6 +72,37 @@ void expectSolversAgree(const Ptr<ImageFormationModel>& model, int cost, const M
     }
     EXPECT_GT(compared, 0.99 * P.rows);
     EXPECT_LE(worst, kSolversAgreeMm);
+}
+
+TEST(StereoUncertainty_TriangulationSolver, fixedSizeCholeskyIsCvCholeskyBitForBit)
+{
+    // detail::solveCholesky3 writes out cv::Cholesky's algorithm for 3x3: on random normal equations of every
+    // scale (and on indefinite ones) it must give the same verdict and the same solution, bit for bit.
+    RNG rng(31);
+    int solved = 0;
+    for (int trial = 0; trial < 20000; ++trial)
+    {
+        Matx33d J;
+        for (int i = 0; i < 9; ++i)
+            J.val[i] = rng.gaussian(1.0) * std::pow(10.0, rng.uniform(-4, 4));
+        Matx33d A = J.t() * J;
+        if (trial % 7 == 0)
+            A(1, 1) = -A(1, 1);  // indefinite: both must fail
+        const Vec3d b(rng.gaussian(1.0), rng.gaussian(100.0), rng.gaussian(1e-3));
+        Vec3d x;
+        const bool fast = cv::stereo_uncertainty::detail::solveCholesky3(A, b, x);
+        Matx33d Ac = A;
+        Vec3d bc = b;
+        const bool general = cv::Cholesky(Ac.val, 3 * sizeof(double), 3, bc.val, sizeof(double), 1);
+        ASSERT_EQ(general, fast) << "trial " << trial;
+        if (general)
+        {
+            ++solved;
+            for (int a = 0; a < 3; ++a)
+                ASSERT_EQ(bc[a], x[a]) << "trial " << trial << " component " << a;
+        }
+    }
+    EXPECT_GT(solved, 10000);
 }
 
 TEST(StereoUncertainty_TriangulationSolver, solversAgreeOnPaperRig)

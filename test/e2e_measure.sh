@@ -43,6 +43,7 @@ assert ps["samples"] == 20000 and ps["failed"] == 0, ps
 for f in ("shortest_interval", "stderr_interval", "skewness", "point_skewness"):
     assert f in ps, f
 assert 0 < ps["point_skewness"] < 0.3, ps["point_skewness"]
+assert ps["non_gaussian_points"] == 0, ps
 assert abs(ps["interval"][0] - lo) <= 0.05 * (hi - lo) and abs(ps["interval"][1] - hi) <= 0.05 * (hi - lo), ps["interval"]
 print("MC", mc["interval"], "skewness", round(mc["skewness"], 3), "IA-UT", iu, "ellipsoid", e)
 PY
@@ -91,6 +92,36 @@ python3 -c "import json,sys,math; j=json.load(open(sys.argv[1])); assert j['unit
 grep -q "calibration_error: 1" "$WORK/plane.yml" && pass "point-plane with calibration error" || fail "point-plane with calibration error"
 "$TOOL" measure --kind polyline --points "0,0,1000;10,0,1000;10,10,1000;0,10,1000" --method linear --output "$WORK/poly.json" >/dev/null
 python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert abs(j['true_value']-30)<1e-9" "$WORK/poly.json" && pass "polyline" || fail "polyline"
+
+# Point sampling's Gaussian-points check, both ways: the endoscope's x-segment at 40 mm with sigma_p = 1 px (check
+# 0.31, below the limit 0.4) is not flagged and prints no warning; with 2 px (check 0.61: its mean is 0.09 sigma
+# off a 10^6 Monte Carlo, samples/reproduce/reference/point_check_1e6.csv) the result is still written, status
+# ok, flagged non_gaussian_points, with a one-line warning on stderr; the user's own limit silences it.
+for case in "1 0 0.4" "2 1 0.4" "2 0 1"; do
+  read -r sp flag limit <<<"$case"
+  rc=0
+  "$TOOL" measure --calib paper-endoscope --kind length "--points=-0.5,0,40;0.5,0,40" --sigma-p "$sp" --method point-sampling \
+    --point-samples 5000 --max-point-skewness="$limit" --output "$WORK/check.json" >"$WORK/check.txt" 2>"$WORK/check.err" || rc=$?
+  if [ "$rc" = 0 ] && python3 - "$WORK/check.json" "$flag" "$sp" <<'PY'
+import json, sys
+ps = json.load(open(sys.argv[1]))["methods"]["point-sampling"]
+assert ps["status"] == "ok" and ps["sigma"] > 0 and ps["interval"][0] < ps["interval"][1], ps
+assert ps["non_gaussian_points"] == int(sys.argv[2]), ps
+assert (ps["point_skewness"] > 0.4) == (float(sys.argv[3]) > 1.5), ps
+PY
+  then
+    if [ "$flag" = 1 ]; then
+      [ "$(wc -l <"$WORK/check.err")" = 1 ] && grep -q "^stereo_uncertainty measure: warning: point-sampling: the points are not Gaussian (point_skewness 0.6[0-9] > --max-point-skewness 0.4)" "$WORK/check.err" \
+        && pass "sigma_p $sp px: flagged, still returned, one-line warning" || fail "sigma_p $sp px: warning: $(cat "$WORK/check.err")"
+    else
+      [ ! -s "$WORK/check.err" ] && pass "sigma_p $sp px, limit $limit: not flagged, no warning" || fail "sigma_p $sp px: stderr $(cat "$WORK/check.err")"
+    fi
+  else
+    fail "sigma_p $sp px, limit $limit: exit $rc, $(cat "$WORK/check.json" "$WORK/check.err")"
+  fi
+done
+expect_error "negative skewness limit" "--max-point-skewness: must be a finite number >= 0" \
+  "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --method point-sampling --max-point-skewness -1 --output "$WORK/out.json"
 
 expect_error "wrong number of points" "--points: kind 'length' takes 2 points, got 3" \
   "$TOOL" measure --kind length --points "0,0,1000;1,0,1000;2,0,1000" --output "$WORK/out.json"

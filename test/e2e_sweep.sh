@@ -21,6 +21,24 @@ for r in rows:
     assert r["status"] == "ok", r["status"]
     assert float(r["interval_unscented_lower"]) <= float(r["unscented_mean"]) <= float(r["interval_unscented_upper"]), r
 PY
+# Point sampling's Gaussian-points check in the segment grid: columns point_sampling_point_skewness and
+# point_sampling_non_gaussian_points; sigma_p = 1 px at 40 mm is below the limit, 2 px above it (flagged, still ok
+# with numbers), and one warning line on stderr counts the flagged rows.
+"$TOOL" sweep --grid segments --calib paper-endoscope --z 40 --orientation x,z --length 1 --sigma-p 1,2 \
+  --method point-sampling --point-samples 2000 --output "$WORK/check.csv" 2>"$WORK/check.err"
+python3 - "$WORK/check.csv" <<'PY' && pass "segment grid: non-Gaussian points flagged only at sigma_p = 2 px" || fail "segment grid check: $(cat "$WORK/check.err")"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 4, len(rows)
+for r in rows:
+    assert r["status"] == "ok", r["status"]
+    flagged = float(r["sigma_p"]) > 1.5
+    assert int(float(r["point_sampling_non_gaussian_points"])) == int(flagged), r
+    assert (float(r["point_sampling_point_skewness"]) > 0.4) == flagged, r
+    assert float(r["point_sampling_sigma"]) > 0, r
+PY
+[ "$(wc -l <"$WORK/check.err")" = 1 ] && grep -q "^stereo_uncertainty sweep: warning: point-sampling: 2 rows have non-Gaussian points (largest point_skewness 0.6[0-9] > --max-point-skewness 0.4)" "$WORK/check.err" \
+  && pass "sweep: one warning line for the flagged rows" || fail "sweep warning: $(cat "$WORK/check.err")"
 # OpenCV's stereo_calib rig (CALIB_RATIONAL_MODEL, lengths in squares): beyond the fold radius of its
 # distortion (x/z > 1.165 in view 0) every cell has its own status, and the field of x-frac stops before it.
 SC="$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml"

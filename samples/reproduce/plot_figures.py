@@ -237,7 +237,9 @@ def fig11(src, dst):
     for i, (title, rows) in enumerate(panels):
         z = np.array([float(r["z"]) for r in rows])
         col = lambda k: np.array([float(r[k]) for r in rows])
-        mc_m, mc_s, mc_lo, mc_hi = col("montecarlo_mean"), col("montecarlo_sigma"), col("montecarlo_lower"), col("montecarlo_upper")
+        # The 10^6-sample reference (samples/reproduce/reference) where the CSV has it, else the run's own.
+        mc = "reference" if "reference_mean" in rows[0] else "montecarlo"
+        mc_m, mc_s, mc_lo, mc_hi = col(mc + "_mean"), col(mc + "_sigma"), col(mc + "_lower"), col(mc + "_upper")
         for j, (f, label) in enumerate(what):
             ax = axes[i][j]
             for key, name, style in (("linear", "linearization", "b-"), ("unscented", "unscented transform", "r--"),
@@ -253,14 +255,14 @@ def fig11(src, dst):
             goal = {"mean": 0.05, "sigma": 3, "lower": 5, "upper": 5}[f]
             ax.axhspan(-goal, goal, color="g", alpha=0.1, label="goal")
             if f == "mean":
-                se = col("montecarlo_stderr_mean") / mc_s
+                se = col(mc + "_stderr_mean") / mc_s
                 ax.fill_between(z, -2 * se, 2 * se, color="gray", alpha=0.3, label="+-2 MC s.e.")
             ax.set_title("%s: %s" % (title, label), fontsize=8)
             ax.set_xlabel("z (mm)")
             ax.grid(alpha=0.3)
             if i == 0 and j == 0:
                 ax.legend(fontsize=7)
-    fig.suptitle("Fig. 11 (beyond the paper): errors against Monte Carlo of point sampling, the UT and linearization "
+    fig.suptitle("Fig. 11 (beyond the paper): errors against a 10^6-sample Monte Carlo of point sampling, the UT and linearization "
                  "(1 mm segment, sigma_p = 0.3 px, P = 0.9545)", fontsize=11)
     fig.tight_layout()
     fig.savefig(os.path.join(dst, "fig11_point_sampling_errors.png"), dpi=90)

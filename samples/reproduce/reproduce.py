@@ -175,34 +175,86 @@ def flatten(j, z):
     return row
 
 
-def errors_vs_mc(rows, key):
-    """The largest errors of a method against Monte Carlo over rows: |E - E_MC| / sigma_MC, sigma / sigma_MC - 1
-    (min, max), and |bound - MC bound| / MC width (the larger of the two bounds)."""
-    f = lambda r, k: float(r[k])
-    dm = max(abs(f(r, key + "_mean") - f(r, "montecarlo_mean")) / f(r, "montecarlo_sigma") for r in rows)
-    ds = [f(r, key + "_sigma") / f(r, "montecarlo_sigma") - 1 for r in rows]
-    db = max(max(abs(f(r, key + "_lower") - f(r, "montecarlo_lower")), abs(f(r, key + "_upper") - f(r, "montecarlo_upper")))
-             / (f(r, "montecarlo_upper") - f(r, "montecarlo_lower")) for r in rows)
-    return dm, min(ds), max(ds), db
+# The 10^6-sample Monte Carlo of every segment experiment (mc_reference.py segments, fixed seed): point sampling,
+# the UT and linearization are compared with it, not with the reproduction's own 2*10^4-sample runs.
+REFERENCE = os.path.join(HERE, "reference", "mc_segments_1e6.csv")
+GOALS = {"mean": 0.05, "sigma": 0.03, "bound": 0.05}  # issue #13: |dE| / sigma_MC, |sigma / sigma_MC - 1|, |d bound| / width
+COMPARED = (("point_sampling", "point sampling"), ("unscented", "UT"), ("linear", "linearization"))
+
+
+def load_reference():
+    ref = {}
+    for r in read_csv(REFERENCE):
+        ref[(r["system"], r["orientation"], float(r["length"]), float(r["z"]), int(r["calib_error"]))] = r
+    return ref
+
+
+def attach_reference(rows, ref, system, orientation, calib_error):
+    """Adds the reference's figures to each row as reference_* (the row's length defaults to 1 mm)."""
+    for row in rows:
+        r = ref[(system, orientation, float(row.get("length", 1.0)), float(row["z"]), calib_error)]
+        for k in ("mean", "sigma", "lower", "upper", "stderr_mean", "stderr_sigma", "stderr_lower", "stderr_upper",
+                  "samples"):
+            row["reference_" + k] = r[k]
+
+
+def errors_vs_reference(row, key):
+    """A method's errors against the 10^6 reference: (E - E_MC) / sigma_MC, sigma / sigma_MC - 1, and the larger
+    |bound - MC bound| / MC width."""
+    f = lambda k: float(row[k])
+    w = f("reference_upper") - f("reference_lower")
+    return ((f(key + "_mean") - f("reference_mean")) / f("reference_sigma"), f(key + "_sigma") / f("reference_sigma") - 1,
+            max(abs(f(key + "_lower") - f("reference_lower")), abs(f(key + "_upper") - f("reference_upper"))) / w)
+
+
+def within_goals(e):
+    return abs(e[0]) <= GOALS["mean"] and abs(e[1]) <= GOALS["sigma"] and e[2] <= GOALS["bound"]
 
 
 def point_sampling_rows(system, what, rows):
-    """One summary row: point sampling, the UT and linearization against Monte Carlo over an experiment's rows."""
+    """One summary row: point sampling, the UT and linearization against the 10^6 reference over an experiment's
+    rows, and how many rows meet all three goals."""
     text = []
-    for key, name in (("point_sampling", "point sampling"), ("unscented", "UT"), ("linear", "linearization")):
-        dm, lo, hi, db = errors_vs_mc(rows, key)
-        text.append("%s |dE| <= %.3f sigma_MC, sigma %+.1f%% .. %+.1f%%, bounds <= %.1f%% of the width" %
-                    (name, dm, 100 * lo, 100 * hi, 100 * db))
+    for key, name in COMPARED:
+        e = [errors_vs_reference(r, key) for r in rows]
+        text.append("%s |dE| <= %.3f sigma_MC, sigma %+.1f%% .. %+.1f%%, bounds <= %.1f%% of the width, %d of %d within "
+                    "the goals" % (name, max(abs(x[0]) for x in e), 100 * min(x[1] for x in e),
+                                   100 * max(x[1] for x in e), 100 * max(x[2] for x in e),
+                                   sum(within_goals(x) for x in e), len(e)))
     ps = max(float(r["point_sampling_point_skewness"]) for r in rows)
-    mc = max(float(r["montecarlo_stderr_sigma"]) / float(r["montecarlo_sigma"]) for r in rows)
-    return (system, "(beyond the paper) point sampling vs Monte Carlo, %s" % what,
-            "; ".join(text) + " (MC s.e. of sigma <= %.1f%%; point skewness check <= %.2f)" % (100 * mc, ps))
+    se = max(float(r["reference_stderr_sigma"]) / float(r["reference_sigma"]) for r in rows)
+    return (system, "(beyond the paper) point sampling vs 10^6 Monte Carlo, %s" % what,
+            "; ".join(text) + " (MC s.e. of sigma <= %.2f%%; point skewness check <= %.2f)" % (100 * se, ps))
+
+
+def goals_table(groups, path):
+    """The README's and the methods page's table: per experiment group and method, the largest errors against the
+    10^6 reference and the count within the goals; also one CSV row per experiment and method."""
+    lines = ["| system | segment | calibration error | method | max \\|E − E_MC\\| / σ_MC | σ / σ_MC − 1 | "
+             "max bound error (% of MC width) | within the goals |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    per = []
+    for system, segment, calib, rows in groups:
+        for key, name in COMPARED:
+            e = [errors_vs_reference(r, key) for r in rows]
+            lines.append("| %s | %s | %s | %s | %.3f | %+.1f%% .. %+.1f%% | %.1f | %d of %d |" %
+                         (system, segment, "yes" if calib else "no", name, max(abs(x[0]) for x in e),
+                          100 * min(x[1] for x in e), 100 * max(x[1] for x in e), 100 * max(x[2] for x in e),
+                          sum(within_goals(x) for x in e), len(e)))
+            for r, x in zip(rows, e):
+                per.append({"system": system, "segment": segment, "calib_error": calib, "z": r["z"],
+                            "length": r.get("length", 1.0), "method": key, "mean_error": x[0], "sigma_error": x[1],
+                            "bound_error": x[2], "within_goals": int(within_goals(x))})
+    with open(path + ".md", "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+    write_rows(path + ".csv", per)
+    return per
 
 
 def segments_experiments(tool, out):
     """Fig. 8-10 on the endoscope (1 mm x- and z-segments, sigma_p = 0.3 px) and the rig's segments."""
     summary = []
     res = {}
+    ref = load_reference()
     for o in ("x", "z"):
         rows, k_rows = [], []
         for z in ENDO_Z:
@@ -222,10 +274,12 @@ def segments_experiments(tool, out):
                 kr["k%d_mean" % kappa], kr["k%d_sigma" % kappa] = u["mean"], u["sigma"]
                 kr["k%d_lower" % kappa], kr["k%d_upper" % kappa] = iu["interval"]
             k_rows.append(kr)
-        write_rows(os.path.join(out, "fig8_endoscope_%s.csv" % o), rows)
-        write_rows(os.path.join(out, "fig10_endoscope_%s.csv" % o), k_rows)
         c_rows = [flatten(measure(tool, out, "paper-endoscope", o, z, 1.0, 0.3, MOMENT_METHODS + CALIB_COV["paper-endoscope"]), z)
                   for z in ENDO_Z]
+        attach_reference(rows, ref, "endoscope", o, 0)
+        attach_reference(c_rows, ref, "endoscope", o, 1)
+        write_rows(os.path.join(out, "fig8_endoscope_%s.csv" % o), rows)
+        write_rows(os.path.join(out, "fig10_endoscope_%s.csv" % o), k_rows)
         write_rows(os.path.join(out, "fig8_endoscope_%s_calib.csv" % o), c_rows)
         res[o] = (rows, k_rows, c_rows)
 
@@ -283,6 +337,8 @@ def segments_experiments(tool, out):
             r = flatten(measure(tool, out, "paper-rig", "x", z, length, 1.0, MOMENT_METHODS + CALIB_COV["paper-rig"]), z)
             r["length"] = length
             rig_calib_rows.append(r)
+    attach_reference(rig_rows, ref, "rig", "x", 0)
+    attach_reference(rig_calib_rows, ref, "rig", "x", 1)
     write_rows(os.path.join(out, "rig_segments.csv"), rig_rows)
     write_rows(os.path.join(out, "rig_segments_calib.csv"), rig_calib_rows)
     for r in rig_rows:
@@ -294,11 +350,20 @@ def segments_experiments(tool, out):
                          f(r, "unscented_sigma") / f(r, "montecarlo_sigma"), f(r, "montecarlo_lower"),
                          f(r, "montecarlo_upper"), f(r, "interval_unscented_lower"), f(r, "interval_unscented_upper"),
                          f(r, "ellipsoid_lower"), f(r, "ellipsoid_upper"))))
+    groups = []
     for o in ("x", "z"):
         summary.append(point_sampling_rows("endoscope", "%s-segment, z = 10 .. 40 mm" % o, res[o][0]))
         summary.append(point_sampling_rows("endoscope", "%s-segment, with calibration error" % o, res[o][2]))
+        groups += [("endoscope", "1 mm %s, z = 10–40 mm" % o, 0, res[o][0]),
+                   ("endoscope", "1 mm %s, z = 10–40 mm" % o, 1, res[o][2])]
     summary.append(point_sampling_rows("rig", "10 and 100 mm x-segments, z = 1 .. 3 m", rig_rows))
     summary.append(point_sampling_rows("rig", "x-segments, with calibration error", rig_calib_rows))
+    groups += [("rig", "10, 100 mm x, z = 1–3 m", 0, rig_rows), ("rig", "10, 100 mm x, z = 1–3 m", 1, rig_calib_rows)]
+    per = goals_table(groups, os.path.join(out, "point_sampling_goals"))
+    ps = [p for p in per if p["method"] == "point_sampling"]
+    summary.append(("both", "(beyond the paper) point sampling within the goals of issue #13 against 10^6 Monte Carlo",
+                    "%d of %d segment experiments (mean, sigma and both bounds)" % (sum(p["within_goals"] for p in ps),
+                                                                                    len(ps))))
     os.remove(os.path.join(out, "_measure.json"))
     return summary
 

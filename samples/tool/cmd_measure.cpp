@@ -188,7 +188,7 @@ int cmdMeasure(int argc, char** argv)
                     fs << "counts" << std::vector<int>(u.histogramCounts.begin<int>(), u.histogramCounts.end<int>());
                     fs << "}";
                     if (u.method == METHOD_POINT_SAMPLING)
-                        fs << "point_skewness" << u.pointSkewness;
+                        fs << "point_skewness" << u.pointSkewness << "non_gaussian_points" << (int)u.nonGaussianPoints;
                 }
             }
             if (u.numSamples > 0)
@@ -220,6 +220,9 @@ int cmdMeasure(int argc, char** argv)
             std::cout << cv::format("%-19s %12s %12s %12s   %12.6g %12.6g\n", r.name.c_str(), "", "", "", u.interval.lower,
                                     u.interval.upper);
     }
+    for (const MethodRun& r : results)
+        if (writtenStatus(r.u) == STATUS_OK && r.u.nonGaussianPoints)
+            warnNonGaussianPoints("measure", r.name, r.u.pointSkewness, opts.number("max-point-skewness"));
     if (opts.has("budget"))
         printBudget(std::cout, budget);
     return 0;

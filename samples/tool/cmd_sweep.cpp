@@ -74,10 +74,13 @@ std::vector<std::string> segmentColumns(const std::string& method)
         for (const char* f : {"shortest_lower", "shortest_upper", "stderr_mean", "stderr_sigma", "stderr_lower",
                               "stderr_upper", "skewness", "stderr_skewness", "failed"})
             c.push_back(m + "_" + f);
+    if (m == "point_sampling")
+        for (const char* f : {"point_skewness", "non_gaussian_points"})
+            c.push_back(m + "_" + f);
     return c;
 }
 
-void appendSegmentResult(const MeasurementUncertainty& u, bool mc, std::vector<double>& row)
+void appendSegmentResult(const MeasurementUncertainty& u, bool mc, bool pointSampling, std::vector<double>& row)
 {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const bool ok = u.status == STATUS_OK;
@@ -92,6 +95,10 @@ void appendSegmentResult(const MeasurementUncertainty& u, bool mc, std::vector<d
                      u.stderrUpper, u.skewness, u.stderrSkewness})
         row.push_back(ok ? v : nan);
     row.push_back(u.numFailed);
+    if (!pointSampling)
+        return;
+    row.push_back(ok ? u.pointSkewness : nan);
+    row.push_back(ok ? (double)u.nonGaussianPoints : nan);
 }
 
 //! The segment grid: one row per (z, x, y, length, orientation, sigma_p), the segment centred at (x, y, z).
@@ -127,6 +134,8 @@ int sweepSegments(const Options& opts, const Calibration& calib, const std::vect
     const bool tty = isatty(2);
     const size_t total = zs.size() * xs.size() * ys.size() * lengths.size() * dirs.size() * std::max<size_t>(1, sigmas.size());
     size_t cell = 0;
+    int nonGaussian = 0;
+    double worstPointSkewness = 0;
     for (double z : zs)
         for (double y : ys)
             for (double x : xs)
@@ -165,7 +174,13 @@ int sweepSegments(const Options& opts, const Calibration& calib, const std::vect
                                             ->estimate(tri, length, P, errors, truePoints);
                                 if (st == STATUS_OK && r.status != STATUS_OK)
                                     st = r.status;
-                                appendSegmentResult(r, m == "montecarlo" || m == "point-sampling", row);
+                                const bool ps = m == "point-sampling";
+                                appendSegmentResult(r, m == "montecarlo" || ps, ps, row);
+                                if (r.status == STATUS_OK && r.nonGaussianPoints)
+                                {
+                                    ++nonGaussian;
+                                    worstPointSkewness = std::max(worstPointSkewness, r.pointSkewness);
+                                }
                             }
                             rows.push_back(row);
                             status.push_back(st >= 100 ? measurementStatusName(st) : statusName(st));
@@ -173,6 +188,8 @@ int sweepSegments(const Options& opts, const Calibration& calib, const std::vect
     if (tty)
         std::cerr << "\r\033[K" << std::flush;
     writeTable(out, "cells", columns, rows, status);
+    if (nonGaussian > 0)
+        warnNonGaussianPoints("sweep", "point-sampling", worstPointSkewness, opts.number("max-point-skewness"), nonGaussian);
     return 0;
 }
 

@@ -3,6 +3,7 @@
 #include "errors_options.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <iostream>
@@ -26,6 +27,9 @@ std::vector<OptionSpec> errorOptionSpecs()
         {"samples", "N", "100000", false, "Monte Carlo samples"},
         {"point-samples", "N", "20000", false,
          "point-sampling: samples of the points' joint Gaussian (the UT's, with --alpha --beta --kappa)"},
+        {"max-point-skewness", "S", "0.4", false,
+         "point-sampling: the limit of its Gaussian-points check; above it the result is flagged non_gaussian_points "
+         "(still returned) and a warning is printed"},
         {"seed", "K", "20181206", false, "Monte Carlo (and point-sampling) random seed"},
         {"alpha", "A", "1", false, "unscented transform alpha"},
         {"beta", "B", "0", false, "unscented transform beta"},
@@ -111,10 +115,24 @@ cv::Ptr<ErrorPropagator> makePropagator(const std::string& method, const Options
     if (method == "montecarlo")
         return MonteCarloPropagator::create(samplingParams<MonteCarloPropagator::Params>(opts, "samples", keepSamples));
     if (method == "point-sampling")
-        return PointSamplingPropagator::create(
-            samplingParams<PointSamplingPropagator::Params>(opts, "point-samples", keepSamples),
-            makePropagator("unscented", opts));
+    {
+        PointSamplingPropagator::Params p = samplingParams<PointSamplingPropagator::Params>(opts, "point-samples", keepSamples);
+        p.maxPointSkewness = opts.number("max-point-skewness");
+        if (!(p.maxPointSkewness >= 0) || !std::isfinite(p.maxPointSkewness))
+            throw UsageError("--max-point-skewness: must be a finite number >= 0, got " + opts.str("max-point-skewness"));
+        return PointSamplingPropagator::create(p, makePropagator("unscented", opts));
+    }
     throw UsageError("unknown method '" + method + "'");
+}
+
+void warnNonGaussianPoints(const std::string& command, const std::string& method, double pointSkewness, double limit,
+                           int cells)
+{
+    std::cerr << "stereo_uncertainty " << command << ": warning: " << method << ": "
+              << (cells > 1 ? std::to_string(cells) + " rows have non-Gaussian points (largest point_skewness "
+                            : std::string("the points are not Gaussian (point_skewness "))
+              << cv::format("%.2f > --max-point-skewness %g", pointSkewness, limit)
+              << "): its mean may be off by more than 0.05 sigma; check with --method montecarlo" << std::endl;
 }
 
 cv::Ptr<MeasurementPropagator> makeMeasurementPropagator(const std::string& method, const Options& opts,

@@ -44,6 +44,11 @@ double probabilityOption(const Options& opts);
 //! Parses "x,y,z" (mm) or throws UsageError naming the option.
 cv::Vec3d parsePoint(const std::string& text, const std::string& what);
 
+/** The stderr warning of point sampling's Gaussian-points check (MeasurementUncertainty::nonGaussianPoints):
+"<command>: warning: <method>: ...", one line; `cells` > 1 says how many rows of a table are flagged. */
+void warnNonGaussianPoints(const std::string& command, const std::string& method, double pointSkewness, double limit,
+                           int cells = 1);
+
 /** Runs `work`; while it runs longer than a second, and only when stderr is a terminal, a progress line
 "<label>: <elapsed> s" is rewritten on stderr about every second (and erased at the end). */
 void withProgress(const std::string& label, const std::function<void()>& work);

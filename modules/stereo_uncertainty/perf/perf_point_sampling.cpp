@@ -5,12 +5,15 @@
 // measurement, both on all cores: the skewed segments of the reproduction, the endoscope's 1 mm x-segment at
 // z = 40 mm (sigma_p = 0.3 px) and the rig's 10 mm x-segment at z = 3 m (sigma_p = 1 px); Arg(1) adds the
 // calibration error of samples/data (SU_DATA_DIR, default samples/data: run from the repository's root).
-// Items per second = measurements per second.
+// Items per second = measurements per second; the counter xDLT (perf_dlt_reference.hpp) is the time of one
+// measurement in units of OpenCV's DLT triangulation of one point, timed in the same run (wall time, as the
+// benchmarks): the ratio of point sampling's xDLT to Monte Carlo's is the figure to quote on a shared machine.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 
 #include "opencv2/stereo_uncertainty.hpp"
+#include "perf_dlt_reference.hpp"
 
 using namespace cv;
 using namespace cv::stereo_uncertainty;
@@ -62,13 +65,14 @@ void run(benchmark::State& state, const Ptr<ErrorPropagator>& prop, bool endosco
     const Setup s = makeSetup(endoscope, state.range(0) != 0);
     const Ptr<MeasurementPropagator> mp = MeasurementPropagator::create(prop);
     const Ptr<Measurement> length = SegmentLength::create();
+    su_perf::DltReference dlt(true);
     for (auto _ : state)
     {
         MeasurementUncertainty u = mp->estimate(s.tri, length, s.imagePoints, s.errors, s.truePoints);
         CV_Assert(u.status == STATUS_OK);
         benchmark::DoNotOptimize(u.interval.upper);
     }
-    state.SetItemsProcessed(state.iterations());
+    dlt.report(state, state.iterations());
     state.SetLabel(s.label);
 }
 

@@ -165,6 +165,7 @@ public:
         u.numSamples = e.monteCarlo.numSamples;
         u.numFailed = e.monteCarlo.numFailed;
         u.pointSkewness = e.pointSkewness;
+        u.nonGaussianPoints = e.nonGaussianPoints;
         if (u.status == STATUS_OK)
         {
             if (momentsOnly)

@@ -78,7 +78,7 @@ bool batchesConverged(const std::vector<Mat>& batchFigures, double delta)
 }
 
 int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                        Mat& meanOut, Mat& covariance, MonteCarloStatistics& mc)
+                        Mat& meanOut, Mat& covariance, MonteCarloStatistics& mc, bool mahalanobisTest)
 {
     const int d = Y.cols;
     mc.numSamples = Y.rows;
@@ -89,8 +89,8 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
         return STATUS_NO_CONVERGENCE;
     Mat Yok(n, d, CV_64F);
     for (int i = 0, r = 0; i < Y.rows; ++i)
-        if (ok[i])
-            Y.row(i).copyTo(Yok.row(r++));
+        if (ok[i])  // a plain copy of d doubles: a Mat header per row was a sixth of point sampling's time
+            std::copy(Y.ptr<double>(i), Y.ptr<double>(i) + d, Yok.ptr<double>(r++));
     // Two passes, in sample order: deterministic for a given seed. Plain loops: n is up to 10^6-10^7.
     Mat mean = Mat::zeros(1, d, CV_64F);
     double* mu = mean.ptr<double>();
@@ -143,7 +143,7 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
     }
     // Squared Mahalanobis distances against chi2(d): the Kolmogorov-Smirnov distance.
     Mat Cinv;
-    if (invert(C, Cinv, DECOMP_CHOLESKY) != 0)
+    if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
         Mat d2(n, 1, CV_64F);
         for (int i = 0; i < n; ++i)

@@ -25,6 +25,8 @@ void checkPointSamplingParams(const PointSamplingPropagator::Params& p)
         CV_Error(Error::StsOutOfRange, format("params.numSamples must be >= 2, got %d", p.numSamples));
     if (!(p.probability > 0 && p.probability < 1))
         CV_Error(Error::StsOutOfRange, format("params.probability must be in (0, 1), got %g", p.probability));
+    if (!(p.maxPointSkewness >= 0) || !std::isfinite(p.maxPointSkewness))
+        CV_Error(Error::StsOutOfRange, format("params.maxPointSkewness must be finite and >= 0, got %g", p.maxPointSkewness));
 }
 
 /** The points' skewness predicted from their bias: for each point j and principal axis a of its covariance
@@ -102,6 +104,7 @@ public:
         for (int a = 0; a < n; ++a)
             W.col(a) *= std::sqrt(std::max(0.0, lambda(a)));
         u.pointSkewness = predictedPointSkewness(pts.mean, pts.nominalPoints, S);
+        u.nonGaussianPoints = u.pointSkewness > params_.maxPointSkewness;
 
         // 2. Samples of the Gaussian through g only. Block b's stream is seeded from a master stream (seed), so
         // sample s depends on (seed, s) only, whatever the threads.
@@ -132,10 +135,12 @@ public:
                 }
             }
         });
-        // 3. Their statistics, as for Monte Carlo samples.
+        // 3. Their statistics, as for Monte Carlo samples, without the Kolmogorov-Smirnov test of the Mahalanobis
+        // distances: the samples are Gaussian by construction when g is the identity, and a measurement has no
+        // use for it (it was half the time of a call: a chi2 CDF in long double per sample).
         const double P = options.probability > 0 ? options.probability : params_.probability;
         u.status = detail::summarizeMonteCarlo(Y, ok, P, params_.keepSamples || options.keepSamples, u.mean,
-                                               u.covariance, u.monteCarlo);
+                                               u.covariance, u.monteCarlo, false);
         return u;
     }
 

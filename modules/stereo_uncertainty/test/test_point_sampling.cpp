@@ -217,6 +217,49 @@ TEST(StereoUncertainty_PointSampling, pointSkewnessCheckPredictsTheMonteCarloSke
     EXPECT_GT(s.pointSkewness, 0.25);
 }
 
+TEST(StereoUncertainty_PointSampling, gaussianPointsCheckFlagsTheResultAboveItsLimitAndStillReturnsIt)
+{
+    // The endoscope's 1 mm x-segment at 40 mm, Monte Carlo and point sampling with n = 10^5 each (the combined
+    // standard error of the mean difference is 0.0045 sigma). samples/reproduce/reference/point_check_1e6.csv
+    // (10^6 each) has the mean error 0.026 sigma at sigma_p = 1 px (check 0.31) and 0.095 sigma at 2 px (check
+    // 0.61); the goal is 0.05 sigma, the default limit 0.4. Below the limit: no flag and the goal holds to within
+    // the standard error; above: the flag, the result still returned, and the goal visibly missed.
+    const int n = 100000;
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = n;
+    const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp), ps = pointSampling(n);
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope");
+    const std::vector<Vec3d> X = {Vec3d(-0.5, 0, 40), Vec3d(0.5, 0, 40)};
+    for (double sigmaP : {1.0, 2.0})
+    {
+        const Case c = {"sigma_p " + std::to_string(sigmaP), endo, X, errorsOf(sigmaP)};
+        const MeasurementUncertainty m = measure(mc, c), s = measure(ps, c);
+        ASSERT_EQ(STATUS_OK, m.status) << c.name;
+        ASSERT_EQ(STATUS_OK, s.status) << c.name;
+        const double se = std::hypot(m.stderrMean, s.stderrMean), err = std::abs(s.mean - m.mean);
+        const bool above = sigmaP > 1.5;
+        EXPECT_EQ(above, s.pointSkewness > 0.4) << c.name << ": " << s.pointSkewness;
+        EXPECT_EQ(above, s.nonGaussianPoints) << c.name;
+        EXPECT_TRUE(std::isfinite(s.mean) && s.sigma > 0 && s.interval.width() > 0) << c.name;
+        if (above)
+            EXPECT_GT(err, 0.05 * m.sigma + kSe * se) << c.name << ": the flag marks a missed goal";
+        else
+            EXPECT_LT(err, 0.05 * m.sigma + kSe * se) << c.name;
+        EXPECT_FALSE(m.nonGaussianPoints) << "Monte Carlo has no such check";
+    }
+    // The limit is the user's: raised above the check, no flag; the same numbers.
+    PointSamplingPropagator::Params p;
+    p.numSamples = 2000;
+    const Case c = {"sigma_p 2", endo, X, errorsOf(2.0)};
+    const MeasurementUncertainty a = measure(PointSamplingPropagator::create(p), c);
+    p.maxPointSkewness = 1.0;
+    const MeasurementUncertainty b = measure(PointSamplingPropagator::create(p), c);
+    EXPECT_TRUE(a.nonGaussianPoints);
+    EXPECT_FALSE(b.nonGaussianPoints);
+    EXPECT_EQ(a.mean, b.mean);
+    EXPECT_EQ(a.interval.upper, b.interval.upper);
+}
+
 TEST(StereoUncertainty_PointSampling, pointsAreTheUnscentedTransformsToSamplingError)
 {
     const Case c = skewedSegments()[2];
@@ -265,6 +308,20 @@ TEST(StereoUncertainty_PointSampling, badParametersNameTheField)
     p = PointSamplingPropagator::Params();
     p.probability = 1;
     EXPECT_THROW(PointSamplingPropagator::create(p), cv::Exception);
+    for (double bad : {-0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    {
+        p = PointSamplingPropagator::Params();
+        p.maxPointSkewness = bad;
+        try
+        {
+            PointSamplingPropagator::create(p);
+            ADD_FAILURE() << "maxPointSkewness " << bad << " accepted";
+        }
+        catch (const cv::Exception& e)
+        {
+            EXPECT_NE(std::string::npos, e.err.find("maxPointSkewness")) << e.err;
+        }
+    }
     const Ptr<PointSamplingPropagator> ps = PointSamplingPropagator::create();
     EXPECT_EQ(METHOD_UNSCENTED, ps->getPointPropagator()->method());
     EXPECT_EQ(20000, ps->getParams().numSamples);

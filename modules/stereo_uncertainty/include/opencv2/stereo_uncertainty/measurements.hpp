@@ -295,7 +295,7 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
         : trueValue(0), mean(0), bias(0), sigma(0), status(STATUS_OK), method(METHOD_LINEARIZATION),
           analysis(ANALYSIS_MOMENTS), regionQuantile(0), regionDof(0), stderrMean(0), stderrSigma(0), stderrLower(0),
           stderrUpper(0), stderrShortestLower(0), stderrShortestUpper(0), skewness(0), stderrSkewness(0),
-          numSamples(0), numFailed(0), pointSkewness(0)
+          numSamples(0), numFailed(0), pointSkewness(0), nonGaussianPoints(false)
     {}
     CV_PROP_RW double trueValue;  //!< r-bar = r(true points)
     CV_PROP_RW double mean;       //!< E[r^]
@@ -334,10 +334,14 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     CV_PROP_RW int numFailed;          //!< samples where triangulation failed or r was degenerate (not used)
     CV_PROP_RW Mat samples;            //!< (numSamples - numFailed) x 1 CV_64F, when Params::keepSamples
     /** PointSamplingPropagator: the check of its Gaussian points, the largest skewness of a point predicted from
-    its bias (FunctionUncertainty::pointSkewness; 0 for the other methods). Below 0.3 its errors against Monte
-    Carlo met the goals on every segment experiment; at 0.6 the mean is off by 0.1 sigma (see
+    its bias (FunctionUncertainty::pointSkewness; 0 for the other methods). Against a 10^6-sample Monte Carlo the
+    mean's error grows about as 0.25 pointSkewness^2 sigma: 0.03 sigma at 0.31, 0.05 at 0.45, 0.1 at 0.6 (see
     @ref stereo_uncertainty_methods_point_sampling). */
     CV_PROP_RW double pointSkewness;
+    /** PointSamplingPropagator: pointSkewness is above PointSamplingPropagator::Params::maxPointSkewness (default
+    0.4). The result is still returned with STATUS_OK (it is the best cheap estimate, far closer than the UT's),
+    but its mean may be off by more than 0.05 sigma: check with Monte Carlo. false for the other methods. */
+    CV_PROP_RW bool nonGaussianPoints;
 };
 
 /** @brief Estimates the error of a measurement r from the errors of the image points and of the calibration.

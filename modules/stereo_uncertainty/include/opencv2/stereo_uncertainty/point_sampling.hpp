@@ -27,8 +27,11 @@ even though each end point is Gaussian. This method therefore
 The standard errors it reports are those of its own sampling (its numerical precision), not of a Monte Carlo
 of the triangulation. What it cannot see is the points' own non-Gaussianity (the depth of a point is about
 1/disparity, skewed when the disparity's error is not small against the disparity): the check is the points'
-skewness predicted from their bias, FunctionUncertainty::pointSkewness (MeasurementUncertainty::pointSkewness),
-see @ref stereo_uncertainty_methods_point_sampling for the measured errors and where they pass the goals.
+skewness predicted from their bias, FunctionUncertainty::pointSkewness (MeasurementUncertainty::pointSkewness).
+Above Params::maxPointSkewness the result is still returned, with STATUS_OK, and flagged:
+FunctionUncertainty::nonGaussianPoints (MeasurementUncertainty::nonGaussianPoints). The default limit, 0.4, is
+where the mean's error against a 10^6-sample Monte Carlo reached 0.05 sigma on the reproduction's segments;
+see @ref stereo_uncertainty_methods_point_sampling for the measured errors.
 
 propagatePoints() of this propagator gives the point propagator's mean and covariance up to sampling noise.
 Samples are drawn in blocks of 1024 with one cv::RNG per block seeded from Params::seed and the block index,
@@ -44,19 +47,24 @@ public:
     struct CV_EXPORTS_W_SIMPLE Params
     {
         //! The defaults below.
-        CV_WRAP Params() : numSamples(20000), seed(20181206), probability(0.9545), keepSamples(false) {}
+        CV_WRAP Params() : numSamples(20000), seed(20181206), probability(0.9545), keepSamples(false), maxPointSkewness(0.4) {}
         /** Samples of the points' Gaussian, >= 2. Default 2*10^4: the sampling standard error of sigma is
         about 1/sqrt(2 n) = 0.5% (more for a heavy-tailed r), that of a 95.45% bound under 1% of the interval. */
         CV_PROP_RW int numSamples;
         CV_PROP_RW int seed;            //!< random seed. Default 20181206.
         CV_PROP_RW double probability;  //!< P of the percentile intervals, in (0, 1). Default 0.9545.
         CV_PROP_RW bool keepSamples;    //!< keep the samples of g in MonteCarloStatistics::samples. Default false.
+        /** The limit of the Gaussian-points check: a pointSkewness above it sets nonGaussianPoints (the result is
+        returned all the same), >= 0. Default 0.4: on the reproduction's segments the mean's error reached
+        0.05 sigma (the goal) at a check of 0.44-0.45 on both systems (sigma's error 1.2%, the bounds' 1%). */
+        CV_PROP_RW double maxPointSkewness;
     };
 
     /** @param params the sampling.
     @param pointPropagator the propagator of the points' joint mean and covariance; empty (default): an
     UnscentedPropagator with the paper's parameters (alpha = 1, beta = 0, kappa = 4).
-    @throws cv::Exception (StsOutOfRange) naming the field for numSamples < 2 or a probability outside (0, 1). */
+    @throws cv::Exception (StsOutOfRange) naming the field for numSamples < 2, a probability outside (0, 1) or a
+    maxPointSkewness that is negative or not finite. */
     CV_WRAP static Ptr<PointSamplingPropagator> create(const PointSamplingPropagator::Params& params = PointSamplingPropagator::Params(),
                                                        const Ptr<ErrorPropagator>& pointPropagator = Ptr<ErrorPropagator>());
     //! The parameters it was created with.

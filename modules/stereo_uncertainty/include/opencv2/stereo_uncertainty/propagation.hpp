@@ -76,7 +76,8 @@ struct CV_EXPORTS_W_SIMPLE MonteCarloStatistics
     CV_PROP_RW Mat lower, upper;
     CV_PROP_RW Mat stderrLower, stderrUpper;  //!< d x 1, standard errors of those bounds (order statistics)
     /** Kolmogorov-Smirnov distance between the empirical distribution of the squared Mahalanobis distances
-    (w.r.t. the sample mean and covariance) and chi2 with d degrees of freedom. */
+    (w.r.t. the sample mean and covariance) and chi2 with d degrees of freedom. 0 for PointSamplingPropagator,
+    whose samples of the points are Gaussian by construction (with ksCriticalValue 0 and mahalanobis empty). */
     CV_PROP_RW double ksStatistic;
     /** 1.628 / sqrt(n): Kolmogorov's asymptotic 1% critical value for a fully specified distribution. The
     distances use the sample mean and covariance, which makes ksStatistic smaller (Lilliefors), so this bound is
@@ -185,6 +186,10 @@ struct CV_EXPORTS FunctionUncertainty
     /** PointSamplingPropagator's check of its assumption that the points are Gaussian: the largest skewness of a
     point predicted from its bias (see PointSamplingPropagator); 0 for the other methods. */
     double pointSkewness = 0;
+    /** PointSamplingPropagator: pointSkewness exceeds PointSamplingPropagator::Params::maxPointSkewness, the
+    points are too skewed for its Gaussian (the result is returned, status STATUS_OK, but its mean may be off by
+    more than 0.05 sigma: compare with Monte Carlo). false for the other methods. */
+    bool nonGaussianPoints = false;
 };
 
 /** @brief Estimates the error of triangulated points from the errors of the image points and of the calibration.

@@ -240,6 +240,16 @@ class StereoUncertaintyBindingsTest(unittest.TestCase):
         self.assertAlmostEqual(u.sigma, 0.342, delta=0.02)
         self.assertGreater(u.skewness, 1.5)
         self.assertLess(u.pointSkewness, 0.3)
+        self.assertFalse(u.nonGaussianPoints)
+        self.assertAlmostEqual(ps.getParams().maxPointSkewness, 0.4)
+        # sigma_p = 2 px: the points' check (0.61) is above the limit; the result is flagged and still returned.
+        errors.imagePointCov = np.array([[4.0]])
+        tri = su.Triangulator.create(endo, errors.imagePointCov)
+        u = su.estimateMeasurementUncertainty(ps, tri, su.SegmentLength.create(), P, errors, X)
+        self.assertEqual(u.status, su.STATUS_OK)
+        self.assertTrue(u.nonGaussianPoints)
+        self.assertGreater(u.pointSkewness, 0.4)
+        self.assertGreater(u.sigma, 0)
 
     def test_designEvaluationFromPython(self):
         """Design mode from Python: the rig design's variables, a working volume, evaluateDesign() (the criterion is

@@ -9,14 +9,14 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-//! Sorted good values of column c.
+//! Sorted good values of column c (all rows when ok is empty).
 static std::vector<double> sortedColumn(const Mat& Y, const std::vector<uchar>& ok, int c)
 {
     std::vector<double> v;
     v.reserve(Y.rows);
     for (int i = 0; i < Y.rows; ++i)
-        if (ok[i])
-            v.push_back(Y.at<double>(i, c));
+        if (ok.empty() || ok[i])
+            v.push_back(Y.ptr<double>(i)[c]);
     std::sort(v.begin(), v.end());
     return v;
 }
@@ -135,7 +135,7 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        const std::vector<double> v = sortedColumn(Yok, std::vector<uchar>(n, 1), c);
+        const std::vector<double> v = sortedColumn(Yok, std::vector<uchar>(), c);
         mc.lower.at<double>(c) = quantileSorted(v, qlo);
         mc.upper.at<double>(c) = quantileSorted(v, qhi);
         mc.stderrLower.at<double>(c) = quantileStdErr(v, qlo);
@@ -221,12 +221,13 @@ void sampleSkewness(const std::vector<double>& v, double& skewness, double& stde
     m3 /= n;
     if (m2 > 0)
     {
-        skewness = m3 / std::pow(m2, 1.5);
+        const double s3 = std::pow(m2, 1.5), s5 = std::pow(m2, 2.5);  // out of the loop: pow was 5% of point sampling
+        skewness = m3 / s3;
         double sif = 0;
         for (double x : v)
         {
             const double d = x - mean;
-            const double inf = (d * d * d - m3 - 3 * m2 * d) / std::pow(m2, 1.5) - 1.5 * m3 / std::pow(m2, 2.5) * (d * d - m2);
+            const double inf = (d * d * d - m3 - 3 * m2 * d) / s3 - 1.5 * m3 / s5 * (d * d - m2);
             sif += inf * inf;
         }
         stderrSkewness = std::sqrt(sif / n / n);

@@ -14,8 +14,10 @@ using namespace cv::stereo_uncertainty;
 samples of the triangulation) within `claim` plus 4 combined standard errors, sqrt(se_MC^2 + se_PS^2), each
 the method's own (of the mean sigma / sqrt(n), of sigma from the fourth moment, of a percentile bound from order
 statistics). The claims are the method's approximation errors measured against a 10^6 Monte Carlo on the
-reproduction's segments (doc/methods/point_sampling.markdown): at most 0.013 sigma for the mean, 1.2% for
-sigma, 1.9% of the width for a bound, here rounded up to 0.02 sigma, 1.5%, 2%. */
+reproduction's 64 segments (samples/reproduce/reference, doc/methods/point_sampling.markdown): at most 0.011
+sigma for the mean, 1.7% for sigma, 1.3% of the width for a bound with point sampling's own 2*10^4-sample noise
+in them (0.5-1.2% for sigma); with 10^6 samples of its own, 0.005 sigma, 0.05%, 0.14% on the segments at 40 mm
+tested here. Claims: 0.02 sigma, 1.5%, 2%, beside the 4 combined standard errors. */
 const double kSe = 4.0;
 
 using su_test::imagePointsOf;

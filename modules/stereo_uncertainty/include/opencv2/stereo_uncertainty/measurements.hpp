@@ -335,7 +335,7 @@ struct CV_EXPORTS_W_SIMPLE MeasurementUncertainty
     CV_PROP_RW Mat samples;            //!< (numSamples - numFailed) x 1 CV_64F, when Params::keepSamples
     /** PointSamplingPropagator: the check of its Gaussian points, the largest skewness of a point predicted from
     its bias (FunctionUncertainty::pointSkewness; 0 for the other methods). Against a 10^6-sample Monte Carlo the
-    mean's error grows about as 0.25 pointSkewness^2 sigma: 0.03 sigma at 0.31, 0.05 at 0.45, 0.1 at 0.6 (see
+    mean's error grows about as 0.25 pointSkewness^2 sigma: 0.03 sigma at 0.31, 0.05 at 0.45, 0.09 at 0.61 (see
     @ref stereo_uncertainty_methods_point_sampling). */
     CV_PROP_RW double pointSkewness;
     /** PointSamplingPropagator: pointSkewness is above PointSamplingPropagator::Params::maxPointSkewness (default

@@ -69,21 +69,13 @@ std::vector<double> checkedVariables(const char* owner, const VariableSpec (&spe
     return out;
 }
 
+//! One field (VariableSpec::name, ::unit) of every variable of a design's table.
 template <size_t n>
-std::vector<String> specNames(const VariableSpec (&specs)[n])
+std::vector<String> specField(const VariableSpec (&specs)[n], const char* VariableSpec::*field)
 {
     std::vector<String> s;
     for (const VariableSpec& v : specs)
-        s.push_back(v.name);
-    return s;
-}
-
-template <size_t n>
-std::vector<String> specUnits(const VariableSpec (&specs)[n])
-{
-    std::vector<String> s;
-    for (const VariableSpec& v : specs)
-        s.push_back(v.unit);
+        s.push_back(v.*field);
     return s;
 }
 
@@ -93,8 +85,8 @@ template <class Interface, size_t n>
 class ParametricDesign : public Interface
 {
 public:
-    std::vector<String> variableNames() const CV_OVERRIDE { return specNames(specs_); }
-    std::vector<String> variableUnits() const CV_OVERRIDE { return specUnits(specs_); }
+    std::vector<String> variableNames() const CV_OVERRIDE { return specField(specs_, &VariableSpec::name); }
+    std::vector<String> variableUnits() const CV_OVERRIDE { return specField(specs_, &VariableSpec::unit); }
     //! Whole pixels may be set, not varied.
     bool isContinuous(int index) const CV_OVERRIDE
     {

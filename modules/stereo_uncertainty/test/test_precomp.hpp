@@ -155,14 +155,8 @@ inline cv::Mat rigCalibrationCov(const cv::stereo_uncertainty::ImageFormationMod
 //! Stacked image points (1 x 2N) of X in every view; asserts every view sees it.
 inline cv::Mat imagePointsOf(const cv::stereo_uncertainty::ImageFormationModel& model, const cv::Vec3d& X)
 {
-    cv::Mat p(1, 2 * model.numViews(), CV_64F);
-    for (int i = 0; i < model.numViews(); ++i)
-    {
-        cv::Vec2d q;
-        CV_Assert(model.projectPoint(i, X, q) == cv::stereo_uncertainty::STATUS_OK);
-        p.at<double>(2 * i) = q[0];
-        p.at<double>(2 * i + 1) = q[1];
-    }
+    const cv::Mat p = imagePointsInEveryView(model, cv::Mat(cv::Matx13d(X[0], X[1], X[2])));
+    CV_Assert(!p.empty());
     return p;
 }
 

@@ -111,4 +111,87 @@ TEST(StereoUncertainty_Allocations, fixedSizeTriangulationOfPrismAllocatesNothin
             << (fromGuess ? "from a guess" : "from the midpoint");
 }
 
+/** The bytes of cv::Mat data alive, and their peak: a MatAllocator that delegates to OpenCV's standard one and
+counts (Mat data goes through cv::fastMalloc, not operator new). Installed as the default allocator for one
+test; Mats it allocated return to it when released (UMatData::currAllocator), so it lives for the program. */
+class PeakMatAllocator CV_FINAL : public MatAllocator
+{
+public:
+    UMatData* allocate(int dims, const int* sizes, int type, void* data, size_t* step, AccessFlag flags,
+                       UMatUsageFlags usage) const CV_OVERRIDE
+    {
+        UMatData* u = base()->allocate(dims, sizes, type, data, step, flags, usage);
+        if (u)
+        {
+            u->currAllocator = this;
+            if (!data)
+                add((long long)u->size);
+        }
+        return u;
+    }
+    bool allocate(UMatData* u, AccessFlag flags, UMatUsageFlags usage) const CV_OVERRIDE
+    {
+        return base()->allocate(u, flags, usage);
+    }
+    void deallocate(UMatData* u) const CV_OVERRIDE
+    {
+        if (u && !(u->flags & UMatData::USER_ALLOCATED))
+            add(-(long long)u->size);
+        base()->deallocate(u);
+    }
+    //! Starts a measurement: the peak from now on, above the bytes alive now.
+    void resetPeak() const { peak_.store(alive_.load()); start_ = alive_.load(); }
+    long long peakAboveStart() const { return peak_.load() - start_; }
+
+private:
+    static MatAllocator* base() { return Mat::getStdAllocator(); }
+    void add(long long bytes) const
+    {
+        const long long now = alive_.fetch_add(bytes) + bytes;
+        long long p = peak_.load();
+        while (now > p && !peak_.compare_exchange_weak(p, now)) {}
+    }
+    mutable std::atomic<long long> alive_{0}, peak_{0};
+    mutable long long start_ = 0;
+};
+
+TEST(StereoUncertainty_Allocations, monteCarloHoldsItsSamplesOnce)
+{
+    // Monte Carlo keeps the N x d samples once (d = 3 for a point): the peak of Mat data during a propagation is
+    // at most the samples, their N squared Mahalanobis distances (the Kolmogorov-Smirnov check) and one batch of
+    // slack for everything small. Holding them twice (a copy of the good rows, or the batches concatenated) needs
+    // at least 2 N d doubles. Adaptive mode (samples in batches) and fixed mode (one block), keepSamples off.
+    static PeakMatAllocator counter;
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat P = imagePoints(*rig, Vec3d(0, 0, 1000), Vec3d(0, 0, 1000), 0.0, 1);
+    MonteCarloPropagator::Params adaptive;
+    adaptive.tolerance = 0.05;  // mm: about 10 batches of 10^4 (sigma_z ~ 1.7 mm)
+    adaptive.batchSize = 10000;
+    adaptive.maxSamples = 1000000;
+    MonteCarloPropagator::Params fixed;
+    fixed.numSamples = 200000;
+    for (const MonteCarloPropagator::Params& mp : {adaptive, fixed})
+    {
+        const Ptr<ErrorPropagator> mc = MonteCarloPropagator::create(mp);
+        mc->propagatePoint(tri, P, InputErrors());  // warm-up
+        MatAllocator* const before = Mat::getDefaultAllocator();
+        Mat::setDefaultAllocator(&counter);
+        counter.resetPeak();
+        const PointUncertainty u = mc->propagatePoint(tri, P, InputErrors());
+        const long long peak = counter.peakAboveStart();
+        Mat::setDefaultAllocator(before);
+        ASSERT_EQ(STATUS_OK, u.status);
+        const long long n = u.monteCarlo.numSamples, batch = mp.tolerance > 0 ? mp.batchSize : 0;
+        SCOPED_TRACE(cv::format("%lld samples%s", n, mp.tolerance > 0 ? " (adaptive)" : ""));
+        if (mp.tolerance > 0)
+        {
+            EXPECT_GE(n, 5 * mp.batchSize);
+        }
+        const long long samples = n * 3 * (long long)sizeof(double);
+        EXPECT_GE(peak, samples);  // the counter sees the samples
+        EXPECT_LE(peak, samples + n * (long long)sizeof(double) + std::max(batch, 1000LL) * 3 * (long long)sizeof(double));
+    }
+}
+
 }  // namespace

@@ -151,7 +151,7 @@ private:
                   FunctionUncertainty& e) const
     {
         MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock);
-        Mat Y;                  // all drawn samples of g
+        std::vector<Mat> Y;     // the drawn samples of g: one block, or one per batch (never concatenated)
         std::vector<uchar> ok;  // per sample
         if (params_.tolerance > 0)
         {
@@ -163,15 +163,18 @@ private:
                 std::vector<uchar> okb;
                 sampler.draw(drawn, params_.batchSize, g, Yb, okb);
                 drawn += params_.batchSize;
+                batchFigures.push_back(detail::monteCarloFigures(Yb, okb, probability));
                 Y.push_back(Yb);
                 ok.insert(ok.end(), okb.begin(), okb.end());
-                batchFigures.push_back(detail::monteCarloFigures(Yb, okb, probability));
                 if (batchFigures.size() >= 2 && detail::batchesConverged(batchFigures, params_.tolerance))
                     break;
             }
         }
         else
-            sampler.draw(0, params_.numSamples, g, Y, ok);
+        {
+            Y.resize(1);
+            sampler.draw(0, params_.numSamples, g, Y[0], ok);
+        }
         e.status = detail::summarizeMonteCarlo(Y, ok, probability, keepSamples, e.mean, e.covariance, e.monteCarlo);
     }
 

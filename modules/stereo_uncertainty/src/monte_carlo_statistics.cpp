@@ -77,36 +77,87 @@ bool batchesConverged(const std::vector<Mat>& batchFigures, double delta)
     return true;
 }
 
-int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                        Mat& meanOut, Mat& covariance, MonteCarloStatistics& mc, bool mahalanobisTest)
+//! Moves the good rows of each block to its top, in order, and cuts the block to them: no copy of the samples.
+static int compactGoodRows(std::vector<Mat>& blocks, const std::vector<uchar>& ok)
 {
-    const int d = Y.cols;
-    mc.numSamples = Y.rows;
+    int n = 0;
+    size_t s = 0;
+    for (Mat& Y : blocks)
+    {
+        CV_Assert(Y.type() == CV_64F && (Y.rows == 0 || Y.isContinuous()));
+        const size_t rowBytes = Y.cols * sizeof(double);
+        int r = 0;
+        for (int i = 0; i < Y.rows; ++i, ++s)
+            if (ok[s])
+            {
+                if (r != i)
+                    std::memcpy(Y.ptr(r), Y.ptr(i), rowBytes);  // r < i: rows never overlap
+                ++r;
+            }
+        Y = Y.rowRange(0, r);
+        n += r;
+    }
+    CV_Assert(s == ok.size());
+    return n;
+}
+
+//! f(y) for every row y of the blocks, in order.
+template <typename F>
+static void forEachRow(const std::vector<Mat>& blocks, F f)
+{
+    for (const Mat& Y : blocks)
+        for (int i = 0; i < Y.rows; ++i)
+            f(Y.ptr<double>(i));
+}
+
+//! Sorted values of column c of all rows of the blocks.
+static std::vector<double> sortedColumn(const std::vector<Mat>& blocks, int n, int c)
+{
+    std::vector<double> v;
+    v.reserve(n);
+    forEachRow(blocks, [&](const double* y) { v.push_back(y[c]); });
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
+                        bool keepSamples, Mat& meanOut, Mat& covariance, MonteCarloStatistics& mc,
+                        bool mahalanobisTest)
+{
+    CV_Assert(!blocks.empty());
+    const int d = blocks[0].cols;
+    mc.numSamples = (int)ok.size();
     mc.numFailed = (int)std::count(ok.begin(), ok.end(), 0);
     mc.probability = probability;
-    const int n = mc.numSamples - mc.numFailed;
+    const int n = compactGoodRows(blocks, ok);  // the good samples, in sample order, where they were drawn
+    CV_Assert(n == mc.numSamples - mc.numFailed);
     if (n < 2)
         return STATUS_NO_CONVERGENCE;
-    Mat Yok(n, d, CV_64F);
-    for (int i = 0, r = 0; i < Y.rows; ++i)
-        if (ok[i])  // a plain copy of d doubles: a Mat header per row was a sixth of point sampling's time
-            std::copy(Y.ptr<double>(i), Y.ptr<double>(i) + d, Yok.ptr<double>(r++));
+    if (keepSamples && blocks.size() > 1)
+    {
+        // The caller keeps the samples: one n x d matrix, each block released once copied (no second copy).
+        Mat all(n, d, CV_64F);
+        int r = 0;
+        for (Mat& Y : blocks)
+        {
+            Y.copyTo(all.rowRange(r, r + Y.rows));
+            r += Y.rows;
+            Y.release();
+        }
+        blocks.assign(1, all);
+    }
     // Two passes, in sample order: deterministic for a given seed. Plain loops: n is up to 10^6-10^7.
     Mat mean = Mat::zeros(1, d, CV_64F);
     double* mu = mean.ptr<double>();
-    for (int i = 0; i < n; ++i)
-    {
-        const double* y = Yok.ptr<double>(i);
+    forEachRow(blocks, [&](const double* y) {
         for (int c = 0; c < d; ++c)
             mu[c] += y[c];
-    }
+    });
     for (int c = 0; c < d; ++c)
         mu[c] /= n;
     Mat C = Mat::zeros(d, d, CV_64F), m4 = Mat::zeros(1, d, CV_64F);
     std::vector<double> e(d);
-    for (int i = 0; i < n; ++i)
-    {
-        const double* y = Yok.ptr<double>(i);
+    forEachRow(blocks, [&](const double* y) {
         for (int c = 0; c < d; ++c)
             e[c] = y[c] - mu[c];
         for (int a = 0; a < d; ++a)
@@ -116,7 +167,7 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
                 row[b] += e[a] * e[b];
             m4.at<double>(a) += e[a] * e[a] * e[a] * e[a];
         }
-    }
+    });
     C /= (n - 1);
     m4 /= n;
     meanOut = mean.t();
@@ -135,7 +186,7 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        const std::vector<double> v = sortedColumn(Yok, std::vector<uchar>(), c);
+        const std::vector<double> v = sortedColumn(blocks, n, c);
         mc.lower.at<double>(c) = quantileSorted(v, qlo);
         mc.upper.at<double>(c) = quantileSorted(v, qhi);
         mc.stderrLower.at<double>(c) = quantileStdErr(v, qlo);
@@ -146,9 +197,8 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
     if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
         Mat d2(n, 1, CV_64F);
-        for (int i = 0; i < n; ++i)
-        {
-            const double* y = Yok.ptr<double>(i);
+        int i = 0;
+        forEachRow(blocks, [&](const double* y) {
             for (int c = 0; c < d; ++c)
                 e[c] = y[c] - mu[c];
             double q = 0;
@@ -160,16 +210,16 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
                     t += row[b] * e[b];
                 q += e[a] * t;
             }
-            d2.at<double>(i) = q;
-        }
+            d2.at<double>(i++) = q;
+        });
         std::vector<double> sorted(d2.begin<double>(), d2.end<double>());
         std::sort(sorted.begin(), sorted.end());
         const boost::math::chi_squared_distribution<double> chi2((double)d);
         double D = 0;
-        for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k)
         {
-            const double F = boost::math::cdf(chi2, std::max(0.0, sorted[i]));
-            D = std::max(D, std::max((i + 1.0) / n - F, F - (double)i / n));
+            const double F = boost::math::cdf(chi2, std::max(0.0, sorted[k]));
+            D = std::max(D, std::max((k + 1.0) / n - F, F - (double)k / n));
         }
         mc.ksStatistic = D;
         // Kolmogorov's asymptotic 1% value for a fully specified distribution. Here the mean and covariance are
@@ -180,7 +230,7 @@ int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double proba
             mc.mahalanobis = d2;
     }
     if (keepSamples)
-        mc.samples = Yok;
+        mc.samples = blocks[0];  // the good rows of the one block (its buffer, shared; no copy)
     return STATUS_OK;
 }
 

@@ -33,11 +33,16 @@ Mat monteCarloFigures(const Mat& Y, const std::vector<uchar>& ok, double probabi
 bool batchesConverged(const std::vector<Mat>& batchFigures, double delta);
 
 /** The mean (d x 1), covariance (d x d) and MonteCarloStatistics of all samples (failed ones counted, not
-used), in sample order. Returns STATUS_NO_CONVERGENCE (and only the counts) when fewer than 2 samples
-succeeded, else STATUS_OK. mahalanobisTest = false skips the Kolmogorov-Smirnov test of the squared
-Mahalanobis distances against chi2(d) (ksStatistic, ksCriticalValue and mahalanobis stay 0 / empty). */
-int summarizeMonteCarlo(const Mat& Y, const std::vector<uchar>& ok, double probability, bool keepSamples,
-                        Mat& mean, Mat& covariance, MonteCarloStatistics& stats, bool mahalanobisTest = true);
+used), in sample order. The samples are the rows of the blocks, one after the other (one block in the fixed
+mode, one per batch in the adaptive one), ok their flags (one per row of all blocks). The blocks are consumed:
+their good rows are compacted in place, so the samples are never held twice (with keepSamples and several
+blocks, they are moved into one matrix block by block, each released once copied). Returns
+STATUS_NO_CONVERGENCE (and only the counts) when fewer than 2 samples succeeded, else STATUS_OK.
+mahalanobisTest = false skips the Kolmogorov-Smirnov test of the squared Mahalanobis distances against
+chi2(d) (ksStatistic, ksCriticalValue and mahalanobis stay 0 / empty). */
+int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
+                        bool keepSamples, Mat& mean, Mat& covariance, MonteCarloStatistics& stats,
+                        bool mahalanobisTest = true);
 
 /** The shortest coverage interval of sorted samples v (JCGM 101:2008, GUM S1 7.7.2): of the intervals
 [v_(i), v_(i+q)], q = round(P n), the shortest, with the standard errors of its bounds (those of the sample

@@ -139,7 +139,9 @@ public:
         // distances: the samples are Gaussian by construction when g is the identity, and a measurement has no
         // use for it (it was half the time of a call: a chi2 CDF in long double per sample).
         const double P = options.probability > 0 ? options.probability : params_.probability;
-        u.status = detail::summarizeMonteCarlo(Y, ok, P, params_.keepSamples || options.keepSamples, u.mean,
+        std::vector<Mat> samples(1, Y);
+        Y.release();
+        u.status = detail::summarizeMonteCarlo(samples, ok, P, params_.keepSamples || options.keepSamples, u.mean,
                                                u.covariance, u.monteCarlo, false);
         return u;
     }

@@ -608,6 +608,86 @@ TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeReachesTheTolerance)
     }
 }
 
+/** The point, undefined on about a third of the samples (a deterministic function of the sample's bits), so
+that the statistics must drop failed rows from the middle of every batch. */
+class PointFailingOnAThird CV_FINAL : public PointFunction
+{
+public:
+    int dims() const CV_OVERRIDE { return 3; }
+    int value(const double* y, double* g) const CV_OVERRIDE
+    {
+        if ((int64)std::floor(y[0] * 1e6) % 3 == 0)
+            return MEASUREMENT_DEGENERATE;
+        std::copy(y, y + 3, g);
+        return STATUS_OK;
+    }
+    int jacobian(const double*, double*) const CV_OVERRIDE { return MEASUREMENT_DEGENERATE; }
+};
+
+//! Bit-for-bit equality of two Monte Carlo results (every figure, the kept samples and distances).
+void expectSameMonteCarloResult(const FunctionUncertainty& a, const FunctionUncertainty& b)
+{
+    ASSERT_EQ(a.status, b.status);
+    EXPECT_EQ(a.monteCarlo.numSamples, b.monteCarlo.numSamples);
+    EXPECT_EQ(a.monteCarlo.numFailed, b.monteCarlo.numFailed);
+    const std::vector<std::pair<Mat, Mat>> figures = {
+        {a.mean, b.mean}, {a.covariance, b.covariance}, {a.monteCarlo.stderrMean, b.monteCarlo.stderrMean},
+        {a.monteCarlo.stderrSigma, b.monteCarlo.stderrSigma}, {a.monteCarlo.lower, b.monteCarlo.lower},
+        {a.monteCarlo.upper, b.monteCarlo.upper}, {a.monteCarlo.stderrLower, b.monteCarlo.stderrLower},
+        {a.monteCarlo.stderrUpper, b.monteCarlo.stderrUpper}, {a.monteCarlo.samples, b.monteCarlo.samples},
+        {a.monteCarlo.mahalanobis, b.monteCarlo.mahalanobis}};
+    for (size_t i = 0; i < figures.size(); ++i)
+    {
+        ASSERT_EQ(figures[i].first.size(), figures[i].second.size()) << "figure " << i;
+        EXPECT_EQ(0.0, cv::norm(figures[i].first, figures[i].second, NORM_INF)) << "figure " << i;
+    }
+    EXPECT_EQ(a.monteCarlo.ksStatistic, b.monteCarlo.ksStatistic);
+}
+
+TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeEqualsFixedModeOfTheSameSamples)
+{
+    // Sample s depends on (seed, s) only, so the adaptive mode's N samples (kept batch by batch, failed rows
+    // dropped in place) are the fixed mode's first N (one block): every figure must be the same to the bit, with
+    // failed samples in every batch, on 1 and on 2 threads.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(30, -20, 1000));
+    MonteCarloPropagator::Params mp;
+    mp.tolerance = 0.1;  // mm: several batches of 1500 (sigma_z ~ 1.7 mm)
+    mp.batchSize = 1500;
+    mp.maxSamples = 300000;
+    PropagationOptions options;
+    options.keepSamples = true;
+    const PointFailingOnAThird g;
+    const int threads = getNumThreads();
+    for (int t : {1, std::max(2, threads)})
+    {
+        setNumThreads(t);
+        const FunctionUncertainty adaptive =
+            MonteCarloPropagator::create(mp)->propagateFunction(tri, p, InputErrors(), g, options);
+        ASSERT_EQ(STATUS_OK, adaptive.status);
+        EXPECT_GE(adaptive.monteCarlo.numSamples, 3 * mp.batchSize);
+        EXPECT_LT(adaptive.monteCarlo.numSamples, mp.maxSamples);
+        EXPECT_GT(adaptive.monteCarlo.numFailed, adaptive.monteCarlo.numSamples / 5);
+        EXPECT_EQ(adaptive.monteCarlo.numSamples - adaptive.monteCarlo.numFailed, adaptive.monteCarlo.samples.rows);
+        MonteCarloPropagator::Params fixed = mp;
+        fixed.tolerance = 0;
+        fixed.numSamples = adaptive.monteCarlo.numSamples;
+        const FunctionUncertainty once =
+            MonteCarloPropagator::create(fixed)->propagateFunction(tri, p, InputErrors(), g, options);
+        SCOPED_TRACE(cv::format("%d threads", t));
+        expectSameMonteCarloResult(adaptive, once);
+        // Without keepSamples (the samples are not moved into one matrix): the same figures.
+        const FunctionUncertainty lean =
+            MonteCarloPropagator::create(mp)->propagateFunction(tri, p, InputErrors(), g, PropagationOptions());
+        EXPECT_TRUE(lean.monteCarlo.samples.empty());
+        EXPECT_EQ(0.0, cv::norm(lean.covariance, once.covariance, NORM_INF));
+        EXPECT_EQ(0.0, cv::norm(lean.monteCarlo.upper, once.monteCarlo.upper, NORM_INF));
+        EXPECT_EQ(lean.monteCarlo.ksStatistic, once.monteCarlo.ksStatistic);
+    }
+    setNumThreads(threads);
+}
+
 TEST(StereoUncertainty_Propagation, badInputNamesTheArgument)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

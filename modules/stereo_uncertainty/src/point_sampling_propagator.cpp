@@ -114,7 +114,9 @@ public:
         RNG master((uint64)(unsigned)params_.seed + 1);
         for (uint64& s : blockSeeds)
         {
-            s = ((uint64)(unsigned)master.next() << 32) | (unsigned)master.next();
+            // In sequence (the operands of | are unsequenced): the high word first, as g++ and clang did.
+            const uint64 hi = (unsigned)master.next();
+            s = (hi << 32) | (unsigned)master.next();
             if (s == 0)
                 s = 1;  // cv::RNG treats 0 as "the default state"
         }

@@ -37,10 +37,14 @@ struct SyntheticRig
         cv::RNG rng(seed);
         while ((int)rvecs.size() < numViews)
         {
-            const cv::Vec3d rv(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.3, 0.3));
+            // Draws in sequence (last component first, the order g++ evaluated the former constructor
+            // arguments in): the same boards with every compiler; an unsequenced order gave clang other data.
+            const double rz = rng.uniform(-0.3, 0.3), ry = rng.uniform(-0.6, 0.6), rx = rng.uniform(-0.6, 0.6);
+            const cv::Vec3d rv(rx, ry, rz);
             cv::Matx33d Rb;
             cv::Rodrigues(rv, Rb);
-            const cv::Vec3d centre(rng.uniform(-2.0, 2.0), rng.uniform(-1.5, 1.5), rng.uniform(9.0, 15.0));
+            const double cz = rng.uniform(9.0, 15.0), cy = rng.uniform(-1.5, 1.5), cx = rng.uniform(-2.0, 2.0);
+            const cv::Vec3d centre(cx, cy, cz);
             const cv::Vec3d tv = centre - Rb * cv::Vec3d((cols - 1) / 2., (rows - 1) / 2., 0);
             bool ok = true;
             for (const cv::Point3f& p : board)
@@ -70,7 +74,8 @@ struct SyntheticRig
             {
                 cv::Vec2d q;
                 CV_Assert(rig->projectPoint(cam, Rb * cv::Vec3d(p.x, p.y, p.z) + tvecs[v], q) == su::STATUS_OK);
-                out[v].emplace_back((float)(q[0] + rng.gaussian(sigma)), (float)(q[1] + rng.gaussian(sigma)));
+                const double ny = rng.gaussian(sigma), nx = rng.gaussian(sigma);  // in sequence, as above
+                out[v].emplace_back((float)(q[0] + nx), (float)(q[1] + ny));
             }
         }
         return out;

@@ -67,12 +67,16 @@ ViewSpec randomView(RNG& rng, int numDist, double skew = 0)
 {
     ViewSpec v;
     const double f = rng.uniform(1500., 3000.);
-    v.A = Matx33d(f, skew, 800 + rng.uniform(-30., 30.), 0, f * (1 + rng.uniform(-0.01, 0.01)),
-                  600 + rng.uniform(-30., 30.), 0, 0, 1);
+    // Draws in sequence (last argument first, the order g++ evaluated the former constructor arguments in): the
+    // same views with every compiler.
+    const double cy = rng.uniform(-30., 30.), aspect = rng.uniform(-0.01, 0.01), cx = rng.uniform(-30., 30.);
+    v.A = Matx33d(f, skew, 800 + cx, 0, f * (1 + aspect), 600 + cy, 0, 0, 1);
     v.D = randomDistortion(rng, numDist);
     v.size = Size(1600, 1200);
-    v.rvec = Vec3d(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2));
-    v.tvec = Vec3d(rng.uniform(-200., 200.), rng.uniform(-50., 50.), rng.uniform(-50., 50.));
+    const double rz = rng.uniform(-0.2, 0.2), ry = rng.uniform(-0.2, 0.2), rx = rng.uniform(-0.2, 0.2);
+    v.rvec = Vec3d(rx, ry, rz);
+    const double tz = rng.uniform(-50., 50.), ty = rng.uniform(-50., 50.), tx = rng.uniform(-200., 200.);
+    v.tvec = Vec3d(tx, ty, tz);
     return v;
 }
 
@@ -111,7 +115,8 @@ std::vector<Point3d> pointsInFront(const ViewSpec& v, RNG& rng, int n)
     for (int i = 0; i < n; ++i)
     {
         const double z = rng.uniform(300., 3000.);
-        const Vec3d xc(z * rng.uniform(-0.45, 0.45), z * rng.uniform(-0.35, 0.35), z);
+        const double yz = rng.uniform(-0.35, 0.35), xz = rng.uniform(-0.45, 0.45);  // in sequence, as randomView
+        const Vec3d xc(z * xz, z * yz, z);
         const Vec3d w = R.t() * (xc - v.tvec);
         X.push_back(Point3d(w[0], w[1], w[2]));
     }
@@ -400,7 +405,8 @@ TEST(StereoUncertainty_PinholeRigModel, backprojectJacobiansMatchFiniteDifferenc
         rig->getParams(k0);
         for (int i = 0; i < 3; ++i)
         {
-            const Vec2d uv(rng.uniform(0., 1599.), rng.uniform(0., 1199.));
+            const double v = rng.uniform(0., 1199.), u = rng.uniform(0., 1599.);  // in sequence, as randomView
+            const Vec2d uv(u, v);
             Ray ray;
             Matx<double, 6, 2> dImage;
             Mat dK(6, np, CV_64F);

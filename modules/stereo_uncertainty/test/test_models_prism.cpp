@@ -336,7 +336,9 @@ TEST(StereoUncertainty_PrismModel, projectThenBackprojectPassesThroughPoint)
     for (int i = 0; i < 500; ++i)
     {
         const double z = rng.uniform(kZNear, kZFar);
-        const Vec3d X(rng.uniform(-0.35, 0.35) * z, rng.uniform(-0.35, 0.35) * z, z);
+        // In sequence (second first, the order g++ evaluated the former arguments in): the same with any compiler.
+        const double yz = rng.uniform(-0.35, 0.35), xz = rng.uniform(-0.35, 0.35);
+        const Vec3d X(xz * z, yz * z, z);
         for (int view = 0; view < 2; ++view)
         {
             Vec2d p;

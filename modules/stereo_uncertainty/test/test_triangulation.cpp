@@ -235,8 +235,12 @@ void expectLowerErrorThanDlt(const Ptr<PinholeRigModel>& pin, int reps, double m
         {
             std::vector<double> p;
             ASSERT_TRUE(projectAll(*pin, X, p));
-            u1.emplace_back(p[0] + rng.gaussian(sigma1), p[1] + rng.gaussian(sigma1));
-            u2.emplace_back(p[2] + rng.gaussian(sigma2), p[3] + rng.gaussian(sigma2));
+            // Draws in sequence (second coordinate first, the order g++ evaluated the former arguments in):
+            // the same data with every compiler.
+            const double v1 = rng.gaussian(sigma1), u1n = rng.gaussian(sigma1);
+            u1.emplace_back(p[0] + u1n, p[1] + v1);
+            const double v2 = rng.gaussian(sigma2), u2n = rng.gaussian(sigma2);
+            u2.emplace_back(p[2] + u2n, p[3] + v2);
             truth.push_back(X);
         }
     Mat R, t;

@@ -172,6 +172,12 @@ public:
                 throw;
             fileError(Error::StsParseError, file, "not a valid XML, YAML or JSON file (" + e.func + ": " + e.err + ")");
         }
+        catch (const std::exception& e)
+        {
+            // OpenCV's parsers let some std exceptions through (std::length_error from a string of a garbled
+            // file: fuzz/regressions/covariance/filestorage_length_error): a parse error too, not a crash.
+            fileError(Error::StsParseError, file, String("not a valid XML, YAML or JSON file (") + e.what() + ")");
+        }
     }
     const String& name() const { return file_; }
     FileNode root() const { return fs_.root(); }

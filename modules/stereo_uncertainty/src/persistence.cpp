@@ -61,11 +61,18 @@ Mat readMatrix(const String& file, const FileNode& n, const String& name, const 
     Mat m;
     if (n.isMap() && !n["dt"].isNone() && !n["data"].isNone())
     {
+        // rows x cols must be integers that the data can fill: OpenCV allocates rows x cols before it reads the
+        // data, so a huge size with little data would allocate gigabytes (fuzz/regressions/calibration/
+        // matrix_size_beyond_its_data).
+        const FileNode rows = n["rows"], cols = n["cols"], data = n["data"];
+        if (!rows.isInt() || !cols.isInt() || (int)rows < 0 || (int)cols < 0 ||
+            (data.isSeq() && (double)(int)rows * (int)cols > (double)data.size()))
+            fileError(Error::StsParseError, file, prefix + "a malformed matrix (its rows x cols do not match its data)");
         try
         {
             n >> m;
         }
-        catch (const cv::Exception&)
+        catch (const std::exception&)  // cv::Exception, or a std exception OpenCV's reader lets through
         {
             fileError(Error::StsParseError, file, prefix + "a malformed matrix");
         }

@@ -1,20 +1,24 @@
 #!/usr/bin/env bash
 # CI stage: libFuzzer on every parser (fuzz/fuzz_targets.hpp), built with clang, ASan and UBSan in the build
 # directory of the sanitizer stage (build-asan, configured by test/sanitizers.sh; this script configures it the
-# same way when it is missing). Each target runs a fixed number of executions (SU_FUZZ_RUNS, default 300000:
-# 1.2e6 in total) from seeds derived from samples/data; the stage fails on any crash, leak, hang (> 1 s per
+# same way when it is missing). Each target runs a fixed number of executions (DEFAULT_RUNS below, 10^6 in
+# total) from seeds derived from samples/data; the stage fails on any crash, leak, hang (> 1 s per
 # input), out-of-memory or uncaught exception. A finding is written to build-asan/findings/<target>/: copy it
 # to fuzz/regressions/<target>/<name> (it then runs as the ctest test fuzz_regressions_<target>) and fix it.
-# Usage: bash test/fuzz.sh [target...]   (default: all). Environment: SU_JOBS, SU_FUZZ_RUNS.
+# Usage: bash test/fuzz.sh [target...]   (default: all). Environment: SU_JOBS, SU_FUZZ_RUNS, SU_FUZZ_TIMEOUT
+# (seconds per input, default 1; libFuzzer measures wall time, so a heavily loaded machine needs more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS="${SU_JOBS:-$(nproc)}"
-RUNS="${SU_FUZZ_RUNS:-300000}"
+# Executions per target, 10^6 in total: the file readers (a scratch file and OpenCV's FileStorage per input) run
+# ~40x slower than the CSV and option parsers, so they get fewer. SU_FUZZ_RUNS sets one count for all.
+declare -A DEFAULT_RUNS=([calibration]=10000 [covariance]=10000 [csvTable]=490000 [options]=490000)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=(calibration covariance csvTable options)
 B=build-asan
 source <(sed -n '/^configure_and_build()/,/^}/p; /^ASAN_FLAGS=/p' test/sanitizers.sh)
-[ -f "$B/CMakeCache.txt" ] || configure_and_build "$B" "$ASAN_FLAGS" "-fsanitize=address,undefined" -DSU_BUILD_FUZZERS=ON
+[ -f "$B/CMakeCache.txt" ] || configure_and_build "$B" "$ASAN_FLAGS" "-fsanitize=address,undefined" \
+  opencv_stereo_uncertainty -DSU_BUILD_FUZZERS=ON
 cmake --build "$B" -j"$JOBS" --target "${TARGETS[@]/#/fuzz_}"
 
 # Seed corpora: the calibration and covariance files of samples/data (each with a leading byte that picks the
@@ -25,7 +29,7 @@ seed() {  # TARGET NAME FILE...
   mkdir -p "$dir"
   { printf '\0'; cat "$1"; [ $# -lt 2 ] || { printf '\377'; cat "$2"; }; } >"$dir/$name"
 }
-rm -rf "$B/corpus" "$B/findings"
+for t in "${TARGETS[@]}"; do rm -rf "$B/corpus/$t" "$B/findings/$t"; done
 for f in "$D"/*.yml; do seed calibration "$(basename "$f" .yml)" "$f"; seed covariance "$(basename "$f" .yml)" "$f"; done
 seed calibration stereo_calib_pair "$D/stereo_calib_intrinsics.yml" "$D/stereo_calib_extrinsics.yml"
 seed calibration paper_rig_pair "$D/paper_rig_intrinsics.yml" "$D/paper_rig_extrinsics.yml"
@@ -39,7 +43,8 @@ for t in "${TARGETS[@]}"; do
   t0=$(date +%s)
   rc=0
   ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-    "$B/fuzz/fuzz_$t" -runs="$RUNS" -timeout=1 -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+    "$B/bin/fuzz_$t" -runs="${SU_FUZZ_RUNS:-${DEFAULT_RUNS[$t]}}" -timeout="${SU_FUZZ_TIMEOUT:-1}" \
+      -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
       -artifact_prefix="$B/findings/$t/" "$B/corpus/$t" fuzz/regressions/$t >"$B/fuzz_$t.log" 2>&1 || rc=$?
   done_runs=$(grep -oE '^stat::number_of_executed_units: *[0-9]+' "$B/fuzz_$t.log" | grep -oE '[0-9]+$' || echo 0)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$B/fuzz_$t.log" | tail -1 || true)

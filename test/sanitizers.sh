@@ -12,17 +12,17 @@ cd "$(dirname "$0")/.."
 JOBS="${SU_JOBS:-$(nproc)}"
 WHICH="${1:-all}"
 
-configure_and_build() {  # DIR COMPILE-FLAGS LINK-FLAGS CMAKE-ARGS...
-  local dir="$1" flags="$2" link="$3"; shift 3
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_CXX_FLAGS="$flags -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="$link" \
+configure_and_build() {  # DIR COMPILE-FLAGS LINK-FLAGS TARGETS CMAKE-ARGS...
+  local dir="$1" flags="$2" link="$3" targets="$4"; shift 4
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="" \
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="$flags -fno-omit-frame-pointer" -DCMAKE_EXE_LINKER_FLAGS="$link" \
     -DCMAKE_SHARED_LINKER_FLAGS="$link" -DSU_WERROR=OFF -DSU_BUILD_BENCHMARKS=OFF \
     -DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v ccache || true)" "$@" >/dev/null
-  cmake --build "$dir" -j"$JOBS" --target opencv_test_stereo_uncertainty
+  cmake --build "$dir" -j"$JOBS" --target $targets
 }
 
 # build-asan also holds the fuzzers (test/fuzz.sh): the same instrumented library, built once.
-ASAN_FLAGS="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link"
+ASAN_FLAGS="-O1 -gline-tables-only -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link"
 
 stage() {  # NAME then the command; prints its time
   local name="$1" t0; shift
@@ -32,7 +32,8 @@ stage() {  # NAME then the command; prints its time
 }
 
 run_asan() {
-  configure_and_build build-asan "$ASAN_FLAGS" "-fsanitize=address,undefined" -DSU_BUILD_FUZZERS=ON
+  configure_and_build build-asan "$ASAN_FLAGS" "-fsanitize=address,undefined" \
+    "opencv_test_stereo_uncertainty test_hot_path_allocations" -DSU_BUILD_FUZZERS=ON
   cmake --build build-asan -j"$JOBS" --target fuzz_replay_calibration fuzz_replay_covariance fuzz_replay_csvTable \
     fuzz_replay_options
   ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0 \
@@ -44,7 +45,9 @@ run_asan() {
 TSAN_TESTS='Batch|batch|MonteCarlo|Parallel|parallel|ThreadCount|threadCount|triangulate|Unscented'
 
 run_tsan() {
-  configure_and_build build-tsan "-O1 -g -fsanitize=thread" "-fsanitize=thread"
+  # Not test_hot_path_allocations: TSan's runtime owns operator new, which that binary replaces.
+  configure_and_build build-tsan "-O1 -gline-tables-only -fsanitize=thread" "-fsanitize=thread" \
+    opencv_test_stereo_uncertainty
   TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 OPENCV_FOR_THREADS_NUM=4 \
     ctest --test-dir build-tsan -L unit -j"$JOBS" --output-on-failure --timeout 1200 \
       -R "$TSAN_TESTS"

@@ -26,6 +26,11 @@ if(COMMAND ocv_define_module)
       set_target_properties(${_t} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
     endif()
   endforeach()
+  if(TARGET opencv_test_stereo_uncertainty)
+    # White-box tests (test_triangulation_solver.cpp: the inline 3x3 solver) include src/ headers, as in the
+    # standalone build below; ocv_define_module gives the test target only include/ and test/.
+    target_include_directories(opencv_test_stereo_uncertainty PRIVATE ${CMAKE_CURRENT_LIST_DIR}/src)
+  endif()
   return()
 endif()
 

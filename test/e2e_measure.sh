@@ -138,5 +138,12 @@ expect_error "bad method" "--method" "$TOOL" measure --kind length --points "0,0
 expect_error "malformed point" "point 2.*not x,y,z" "$TOOL" measure --kind length --points "0,0,1000;10,0" --output "$WORK/out.json"
 expect_error "point not seen" "not seen by view" "$TOOL" measure --kind length --points "0,0,1000;0,0,-10" --output "$WORK/out.json"
 expect_error "csv output refused" "measure writes .json, .yml \(.yaml\) or .xml, not .csv" "$TOOL" measure --kind length --points "0,0,1000;10,0,1000" --output "$WORK/out.csv"
+# stereo_calib's calibration states no unit (its lengths are chessboard squares): no "mm" on its measurements.
+SC="$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml"
+"$TOOL" measure --calib "$SC" --kind length --points "0,0,20;2,0,20" --method linear --output "$WORK/sc_len.json" >"$WORK/sc_len.txt"
+"$TOOL" measure --calib "$SC" --kind area --points "0,0,20;2,0,20;0,2,20" --method linear --output "$WORK/sc_area.json" >/dev/null
+python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['unit']; b=json.load(open(sys.argv[2]))['unit']; assert (a, b) == ('calibration_unit', 'calibration_unit^2'), (a, b)" \
+  "$WORK/sc_len.json" "$WORK/sc_area.json" && grep -q "true value 2 the calibration's unit" "$WORK/sc_len.txt" \
+  && pass "measure on a calibration without a unit says so" || fail "measure units on stereo_calib: $(head -1 "$WORK/sc_len.txt")"
 if "$TOOL" measure --help | grep -q "usage: stereo_uncertainty measure"; then pass "measure --help"; else fail "measure --help"; fi
 finish

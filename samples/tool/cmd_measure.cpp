@@ -152,7 +152,7 @@ int cmdMeasure(int argc, char** argv)
         cv::FileStorage fs(file.temporaryName(), fileStorageFlags(fmt));
         if (!fs.isOpened())
             throw UsageError(out + ": cannot open the file for writing");
-        fs << "kind" << kind << "unit" << measurement->unit();
+        fs << "kind" << kind << "unit" << measurementUnit(*measurement, calib, true);
         fs << "points" << "[";
         for (const cv::Vec3d& x : X)
             fs << std::vector<double>{x[0], x[1], x[2]};
@@ -205,7 +205,7 @@ int cmdMeasure(int argc, char** argv)
     file.commit();
 
     std::cout << cv::format("%s of %d points on %s: true value %.6g %s, P = %g\n", kind.c_str(), (int)X.size(),
-                            opts.str("calib").c_str(), results.front().u.trueValue, measurement->unit().c_str(), probability);
+                            opts.str("calib").c_str(), results.front().u.trueValue, measurementUnit(*measurement, calib, false).c_str(), probability);
     std::cout << cv::format("%-19s %12s %12s %12s   %12s %12s\n", "method", "mean", "bias", "sigma", "lower", "upper");
     for (const MethodRun& r : results)
     {

@@ -41,6 +41,19 @@ std::string lengthUnit(const Calibration& calib)
     return calib.unit.empty() ? std::string("the calibration's unit") : calib.unit;
 }
 
+std::string measurementUnit(const cv::stereo_uncertainty::Measurement& m, const Calibration& calib, bool inFile)
+{
+    // Measurement::unit() states lengths in mm ("mm", "mm^2"); the calibration's lengths may be squares.
+    const std::string u = m.unit();
+    const size_t at = u.find("mm");
+    if (at == std::string::npos || calib.unit == "mm")
+        return u;
+    std::string len = calib.unit;
+    if (len.empty())  // no apostrophe in files: OpenCV's JSON writer escapes it as \', which is not JSON
+        len = inFile ? "calibration_unit" : at + 2 == u.size() ? "the calibration's unit" : "(the calibration's unit)";
+    return u.substr(0, at) + len + u.substr(at + 2);
+}
+
 //! Column names u1,v1,...,uN,vN (views counted from 1 in files, as users count them).
 static std::vector<std::string> imageColumns(int numViews)
 {

@@ -33,6 +33,12 @@ cv::stereo_uncertainty::Calibration loadCalibration(const std::string& source);
 /** The length unit of a calibration, for printed tables: the unit it states (Calibration::unit; "mm" for the
 built-in systems), else "the calibration's unit" (its lengths are in the unit of its target's square size). */
 std::string lengthUnit(const cv::stereo_uncertainty::Calibration& calib);
+/** A measurement's unit() with its lengths in the calibration's unit: "mm", "mm^2" when the file says mm (and for
+the built-ins), its unit node otherwise ("in", "in^2"); when the file states none, "the calibration's unit",
+"(the calibration's unit)^2" on the terminal and "calibration_unit", "calibration_unit^2" in output files; "rad"
+stays. */
+std::string measurementUnit(const cv::stereo_uncertainty::Measurement& m, const cv::stereo_uncertainty::Calibration& calib,
+                            bool inFile);
 
 //! The help line shared by every --calib option.
 extern const char* const kCalibHelp;

@@ -5,7 +5,8 @@
 # total) from seeds derived from samples/data; the stage fails on any crash, leak, hang (> 1 s per
 # input), out-of-memory or uncaught exception. A finding is written to build-asan/findings/<target>/: copy it
 # to fuzz/regressions/<target>/<name> (it then runs as the ctest test fuzz_regressions_<target>) and fix it.
-# Usage: bash test/fuzz.sh [target...]   (default: all). Environment: SU_JOBS, SU_FUZZ_RUNS, SU_FUZZ_TIMEOUT
+# Usage: bash test/fuzz.sh [target...]   (default: all). Environment: SU_JOBS, SU_FUZZ_RUNS, SU_FUZZ_SEED (libFuzzer's
+# -seed; fixed by default so that CI runs the same inputs every time: another seed explores others), SU_FUZZ_TIMEOUT
 # (seconds per input, default 1; libFuzzer measures wall time, so a heavily loaded machine needs more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,7 +45,7 @@ for t in "${TARGETS[@]}"; do
   rc=0
   ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     "$B/bin/fuzz_$t" -runs="${SU_FUZZ_RUNS:-${DEFAULT_RUNS[$t]}}" -timeout="${SU_FUZZ_TIMEOUT:-1}" \
-      -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
+      -seed="${SU_FUZZ_SEED:-20261216}" -rss_limit_mb=2048 -max_len=4096 -print_final_stats=1 \
       -artifact_prefix="$B/findings/$t/" "$B/corpus/$t" fuzz/regressions/$t >"$B/fuzz_$t.log" 2>&1 || rc=$?
   done_runs=$(grep -oE '^stat::number_of_executed_units: *[0-9]+' "$B/fuzz_$t.log" | grep -oE '[0-9]+$' || echo 0)
   cov=$(grep -oE 'cov: [0-9]+ ft: [0-9]+' "$B/fuzz_$t.log" | tail -1 || true)

@@ -8,6 +8,7 @@
 #include "array_utils.hpp"
 #include "persistence.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -145,6 +146,65 @@ size_t yamlWithoutDirective(const String& text)
     return i;
 }
 
+/** OpenCV 4.6's YAML parser (YAMLParser::parse) loops forever when a document ends before the end of the text
+and what follows, three characters later, is a '-' that does not begin "---": after a "..." line, after a root
+collection in flow style, or after an indented root (which ends at the first line indented less; "---" with content
+on its own line indents the root too). A line break it does not see as one ('\r' alone, NUL) can hide such a root.
+cv::FileStorage writes none of these, so a YAML text (what will be parsed, without its "%YAML" line's
+replacement) that has one is refused before it reaches the parser: returns why, or an empty string. `firstLine` is
+the number of the text's first line in the file. */
+String yamlStructureProblem(const String& text, int firstLine)
+{
+    if (text.find('\0') != String::npos)
+        return "the file contains a NUL byte";
+    for (size_t i = text.find('\r'); i != String::npos; i = text.find('\r', i + 1))
+        if (i + 1 == text.size() || text[i + 1] != '\n')
+            return format("line %d has a carriage return that does not end the line",
+                          firstLine + (int)std::count(text.begin(), text.begin() + (std::ptrdiff_t)i, '\n'));
+    enum { kPreamble, kAfterStart, kRoot, kEnded } state = kPreamble;
+    size_t begin = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    for (int line = firstLine; begin < text.size(); ++line)
+    {
+        size_t end = text.find('\n', begin);
+        if (end == String::npos)
+            end = text.size();
+        const String l = text.substr(begin, end - begin);
+        begin = end + 1;
+        const size_t col = l.find_first_not_of(" \r");
+        if (col == String::npos || l[col] == '#')
+            continue;  // blank or a comment
+        const String token = l.substr(col);
+        const bool documentStart = token.compare(0, 3, "---") == 0, documentEnd = token.compare(0, 3, "...") == 0;
+        if (state == kPreamble && token[0] == '%')
+            continue;  // a directive
+        if (state == kPreamble && documentStart)
+        {
+            const size_t rest = token.find_first_not_of(" \r", 3);
+            if (rest != String::npos && token[rest] != '#')
+                return format("line %d has content after '---' (put it on the next line)", line);
+            state = kAfterStart;
+            continue;
+        }
+        if (state == kPreamble || state == kAfterStart)
+        {
+            if (col != 0)
+                return format("line %d: the top-level collection must start in the first column", line);
+            if (token[0] == '{' || token[0] == '[')
+                return format("line %d: a top-level collection in flow style ('%c') is not supported in YAML",
+                              line, token[0]);
+            state = documentEnd ? kEnded : kRoot;
+            continue;
+        }
+        if (state == kEnded)
+            return format("line %d: content after the end of the YAML document ('...'); one document per file", line);
+        if (documentStart)
+            return format("line %d: a second YAML document ('---'); one document per file", line);
+        if (documentEnd)
+            state = kEnded;
+    }
+    return String();
+}
+
 /** One opened calibration file. Errors name the file as the user wrote it. */
 class InputFile
 {
@@ -160,6 +220,18 @@ public:
             if (text.find_first_not_of(" \t\r\n") == String::npos)
                 fileError(Error::StsParseError, file, "the file is empty");
             const size_t start = yamlWithoutDirective(text);
+            const size_t first = text.find_first_not_of(" \t\r\n", text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0);
+            const bool yaml = start != String::npos ||
+                              (first != String::npos && text[first] != '<' && text[first] != '{' &&
+                               (unsigned char)text[first] != 0x1f);
+            if (yaml)
+            {
+                const size_t from = start != String::npos ? start : 0;
+                const String problem = yamlStructureProblem(
+                    text.substr(from), 1 + (int)std::count(text.begin(), text.begin() + (std::ptrdiff_t)from, '\n'));
+                if (!problem.empty())
+                    fileError(Error::StsParseError, file, "not a YAML file cv::FileStorage can read: " + problem);
+            }
             const int memoryYaml = FileStorage::READ | FileStorage::MEMORY | FileStorage::FORMAT_YAML;
             const bool opened = start != String::npos ? fs_.open("%YAML:1.0\n" + text.substr(start), memoryYaml)
                                                       : fs_.open(file, FileStorage::READ);

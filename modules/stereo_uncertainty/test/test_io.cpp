@@ -780,6 +780,44 @@ TEST(StereoUncertainty_IO, notXmlYamlOrJson)
                            {file + ": not a valid XML, YAML or JSON file"}));
 }
 
+TEST(StereoUncertainty_IO, yamlThatHangsOpenCvsParserIsRefused)
+{
+    // OpenCV 4.6's YAML parser loops forever when a document ends early and a '-' that does not begin "---"
+    // follows (the first two were found by test/fuzz.sh); each is refused before it reaches the parser.
+    TempDir dir;
+    const std::string file = dir.file("hang.yml");
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {std::string("%YAM\xd0L:1.0\n---\x82%YAML:1.0\n-\xff--e#\nrscopr"), "line 2 has content after '---'"},
+        {std::string("---L:0\n-\xff--\nr"), "line 1 has content after '---'"},
+        {"%YAML:1.0\na: 1\n...\n-x\nr\n", "line 4: content after the end of the YAML document"},
+        {"%YAML:1.0\n---\n{a: 1}\n-x--\nr\n", "line 3: a top-level collection in flow style"},
+        {"%YAML:1.0\n---\n  a: 1\n-x--\nr\n", "line 3: the top-level collection must start in the first column"},
+        {"%YAML:1.0\n---\n\ra: 1\n  b: 2\n-x--\nr\n", "line 3 has a carriage return that does not end the line"},
+        {std::string("a: 1\n\0  b: 2\n-x--\nr\n", 19), "a NUL byte"},
+        {"%YAML:1.0\na: 1\n---\nb: 2\n", "line 3: a second YAML document"},
+    };
+    for (const auto& c : cases)
+    {
+        std::ofstream(file, std::ios::binary) << c.first;
+        EXPECT_TRUE(throwsWith([&] { readCalibration(file); }, Error::StsParseError,
+                               {file + ": not a YAML file cv::FileStorage can read", c.second}))
+            << c.second;
+        EXPECT_TRUE(throwsWith([&] { readParamCovariance(file, builtinModel("paper-rig")); }, Error::StsParseError,
+                               {c.second}))
+            << c.second;
+    }
+    // What cv::FileStorage writes and what people add by hand still reads: a comment after "---", an explicit
+    // end of the document, Windows line ends.
+    const std::string in = dir.file("intrinsics.yml"), ex = dir.file("extrinsics.yml");
+    writePaperRigPair(in, ex);
+    std::stringstream text;
+    text << std::ifstream(in).rdbuf();
+    std::string edited = text.str();
+    edited.replace(edited.find("---"), 3, "--- # the paper's rig\r");
+    std::ofstream(in, std::ios::binary) << edited << "...\r\n";
+    EXPECT_TRUE(sameModel(readModel(in + "," + ex), builtinModel("paper-rig"), false));
+}
+
 TEST(StereoUncertainty_IO, emptyFile)
 {
     TempDir dir;

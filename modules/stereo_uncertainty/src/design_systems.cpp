@@ -40,11 +40,11 @@ void checkVariable(const char* owner, const VariableSpec& spec, double v)
     else
         switch (spec.domain)
         {
-        case VariableSpec::POSITIVE: if (!(v > 0)) why = "must be positive"; break;
+        case VariableSpec::POSITIVE: why = v > 0 ? why : "must be positive"; break;
         case VariableSpec::ANY: break;
-        case VariableSpec::ANGLE: if (!(std::abs(v) < CV_PI / 2)) why = "must be in (-pi/2, pi/2)"; break;
-        case VariableSpec::HALF_OPEN_ANGLE: if (!(v > 0 && v < CV_PI / 2)) why = "must be in (0, pi/2)"; break;
-        case VariableSpec::INDEX: if (!(v >= 1)) why = "must be at least 1 (air)"; break;
+        case VariableSpec::ANGLE: why = std::abs(v) < CV_PI / 2 ? why : "must be in (-pi/2, pi/2)"; break;
+        case VariableSpec::HALF_OPEN_ANGLE: why = v > 0 && v < CV_PI / 2 ? why : "must be in (0, pi/2)"; break;
+        case VariableSpec::INDEX: why = v >= 1 ? why : "must be at least 1 (air)"; break;
         case VariableSpec::PIXELS:
             if (!(v >= 1 && v <= 1e6 && v == std::floor(v))) why = "must be a whole number of pixels in [1, 10^6]";
             break;

@@ -85,7 +85,7 @@ public:
     class CalibrationSample;
 
     /** The algorithm T on stacked image points p (2NM values) with the active calibration entries kActive
-    (the others at k-bar + bias), started from the nominal estimate; y receives 3M values. `sample` is the
+    (the others at k-bar + bias), as Triangulator::triangulatePoint() without a guess; y receives 3M values. `sample` is the
     calling thread's model for drawn calibrations (unused without calibration error). Returns a #Status (an
     invalid drawn calibration gives STATUS_INVALID_CALIBRATION). */
     int evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample) const;

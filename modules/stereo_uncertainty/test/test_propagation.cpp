@@ -155,6 +155,38 @@ TEST(StereoUncertainty_UnscentedPropagator, sigmaPointsReproduceMeanAndCovarianc
         EXPECT_EQ(0.0, X.at<double>(l, 2) - 3.0);
 }
 
+// The propagators evaluate T itself: each UT sigma point (the public sigmaPoints() of Sigma_p) is
+// Triangulator::triangulatePoint() without a guess, so the UT mean is the weighted sum of those solves bit for
+// bit, far in the tails (sigma_p = 100 px: sigma points 200 px off) and with near-parallel rays (z = 30 m).
+TEST(StereoUncertainty_UnscentedPropagator, sigmaPointsAreTheTriangulatorsSolves)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Ptr<UnscentedPropagator> ut = UnscentedPropagator::create();
+    const struct { Vec3d X; double sigma; } cases[] = {
+        {Vec3d(100, -50, 2000), 1.0}, {Vec3d(0, 0, 2000), 100.0}, {Vec3d(0, 0, 30000), 1.0}};
+    for (const auto& c : cases)
+    {
+        const Mat p = imagePointsOf(*rig, c.X);
+        InputErrors e;
+        e.imagePointCov = Mat(1, 1, CV_64F, Scalar(c.sigma * c.sigma));
+        const PointUncertainty u = ut->propagatePoint(tri, p, e);
+        ASSERT_EQ(STATUS_OK, u.status) << c.X << " " << c.sigma;
+        Mat X, wm, wc;
+        ut->sigmaPoints(p.reshape(1, 4), Mat::eye(4, 4, CV_64F) * (c.sigma * c.sigma), X, wm, wc);
+        Vec3d mean(0, 0, 0);
+        for (int l = 0; l < X.rows; ++l)
+        {
+            Vec3d x;
+            ASSERT_EQ(STATUS_OK, tri->triangulatePoint(X.ptr<double>(l), x)) << l;
+            for (int a = 0; a < 3; ++a)
+                mean[a] += wm.at<double>(l) * x[a];
+        }
+        for (int a = 0; a < 3; ++a)
+            EXPECT_EQ(mean[a], u.mean[a]) << c.X << " " << c.sigma << " component " << a;
+    }
+}
+
 TEST(StereoUncertainty_UnscentedPropagator, centreCovarianceWeightInClosedForm)
 {
     // y = x^2, x ~ N(mu, s^2), m = 1: the sigma points are mu and mu +- sqrt(1 + lambda) s, and the UT variance is

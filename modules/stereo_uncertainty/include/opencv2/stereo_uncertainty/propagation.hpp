@@ -330,7 +330,7 @@ public:
 /** @brief Monte Carlo simulation: the reference method.
 
 Draws p ~ N(p-bar + E[p - p-bar], Sigma_p) and k ~ N(k-bar + E[k - k-bar], Sigma_k), triangulates each draw
-with the same algorithm T (started from the nominal estimate), and reports the sample mean, bias and
+with the same algorithm T (Triangulator::triangulatePoint(), from the midpoint of each draw's rays), and reports the sample mean, bias and
 covariance plus MonteCarloStatistics. Samples whose triangulation fails are counted in numFailed.
 
 **Determinism.** Samples are drawn in blocks of 1024 with one cv::RNG per block, seeded from Params::seed and

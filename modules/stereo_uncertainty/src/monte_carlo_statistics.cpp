@@ -9,17 +9,18 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-//! Sorted good values of column c (all rows when ok is empty).
-static std::vector<double> sortedColumn(const Mat& Y, const std::vector<uchar>& ok, int c)
+//! Good values of column c (all rows when ok is empty), in sample order.
+static std::vector<double> goodColumn(const Mat& Y, const std::vector<uchar>& ok, int c)
 {
     std::vector<double> v;
     v.reserve(Y.rows);
     for (int i = 0; i < Y.rows; ++i)
         if (ok.empty() || ok[i])
             v.push_back(Y.ptr<double>(i)[c]);
-    std::sort(v.begin(), v.end());
     return v;
 }
+
+static void selectCentralQuantiles(std::vector<double>& v, double probability);
 
 double quantileSorted(const std::vector<double>& v, double q)
 {
@@ -36,21 +37,123 @@ double quantileStdErr(const std::vector<double>& v, double q)
     return 0.5 * (quantileSorted(v, q + s) - quantileSorted(v, q - s));
 }
 
+/** Reorders v so that every order statistic quantileSorted() reads for the central-interval quantiles
+(1 -+ P) / 2 and quantileStdErr() reads around them is in its sorted place: the same values as after a full
+sort, by selection (std::nth_element) of each cluster of ranks and a sort of the few values inside it,
+about 4n comparisons instead of n log2 n (four sorts of 10^5 values were a sixth of a Monte Carlo run). */
+static void selectCentralQuantiles(std::vector<double>& v, double probability)
+{
+    const size_t n = v.size();
+    if (n < 2)
+        return;
+    std::vector<size_t> ranks;
+    for (const double q0 : {0.5 * (1 - probability), 0.5 * (1 + probability)})
+    {
+        const double s = std::sqrt(q0 * (1 - q0) / n);
+        for (const double q : {q0 - s, q0, q0 + s})
+        {
+            const double h = (n - 1) * std::min(1.0, std::max(0.0, q));  // as quantileSorted()
+            const size_t lo = (size_t)std::floor(h);
+            ranks.push_back(lo);
+            ranks.push_back(std::min(lo + 1, n - 1));
+        }
+    }
+    std::sort(ranks.begin(), ranks.end());
+    size_t done = 0;  // v[0, done) holds its final values
+    for (size_t i = 0; i < ranks.size();)
+    {
+        // A cluster: ranks a .. b with no gap wider than the values a sort of the range would cost to select.
+        size_t j = i;
+        while (j + 1 < ranks.size() && ranks[j + 1] - ranks[j] <= 4096)
+            ++j;
+        const size_t a = std::max(ranks[i], done), b = ranks[j];
+        if (a <= b)
+        {
+            std::nth_element(v.begin() + done, v.begin() + a, v.end());
+            if (b > a)
+            {
+                std::nth_element(v.begin() + a + 1, v.begin() + b, v.end());
+                std::sort(v.begin() + a + 1, v.begin() + b);
+            }
+            done = b + 1;
+        }
+        i = j + 1;
+    }
+}
+
+/** Sorts values in [0, 1] (distribution function values, about uniform) by a bucket sort: n buckets, each sorted
+by itself, so linear time for a spread that is anywhere near uniform (std::sort of 10^5 values was a twelfth
+of a Monte Carlo run), n log n at worst. */
+static void sortUnitInterval(std::vector<double>& u)
+{
+    const size_t n = u.size();
+    if (n < 2)
+        return;
+    const auto bucket = [n](double x) { return std::min(n - 1, (size_t)(std::max(0.0, x) * n)); };
+    std::vector<size_t> start(n + 1, 0);
+    for (const double x : u)
+        ++start[bucket(x) + 1];
+    for (size_t b = 0; b < n; ++b)
+        start[b + 1] += start[b];
+    std::vector<size_t> next(start.begin(), start.end() - 1);
+    std::vector<double> out(n);
+    for (const double x : u)
+        out[next[bucket(x)]++] = x;
+    for (size_t b = 0; b < n; ++b)
+        if (start[b + 1] - start[b] > 1)
+            std::sort(out.begin() + start[b], out.begin() + start[b + 1]);
+    u.swap(out);
+}
+
+/** The chi2(d) distribution function: for d <= 8 in closed form in double precision (P(d/2, x/2) by the
+recurrence of the regularized gamma function from erf or 1 - e^-y, to a few ulps of 1), otherwise Boost's.
+Boost's long-double evaluation was a quarter of a 10^5-sample Monte Carlo run (the Kolmogorov-Smirnov check
+evaluates it once per sample). */
+static double chiSquaredCdf(double x, int d)
+{
+    if (!(x > 0))
+        return 0;
+    if (d > 8)
+        return boost::math::cdf(boost::math::chi_squared_distribution<double>((double)d), x);
+    const double y = 0.5 * x, e = std::exp(-y);
+    double P, term;  // P(a, y) and y^a e^-y / Gamma(a + 1) for the current a
+    int a2;          // 2a
+    if (d % 2 == 0)
+    {
+        P = -std::expm1(-y);  // P(1, y)
+        term = y * e;         // y e^-y / Gamma(2)
+        a2 = 2;
+    }
+    else
+    {
+        P = std::erf(std::sqrt(y));                          // P(1/2, y)
+        term = std::sqrt(y) * e / (0.5 * std::sqrt(CV_PI));  // y^(1/2) e^-y / Gamma(3/2)
+        a2 = 1;
+    }
+    for (; a2 < d; a2 += 2)
+    {
+        P -= term;  // P(a + 1, y) = P(a, y) - y^a e^-y / Gamma(a + 1)
+        term *= y / (0.5 * a2 + 1);  // y^(a+1) e^-y / Gamma(a + 2)
+    }
+    return std::min(1.0, std::max(0.0, P));
+}
+
 Mat monteCarloFigures(const Mat& Y, const std::vector<uchar>& ok, double probability)
 {
     const int d = Y.cols;
     Mat f(1, 4 * d, CV_64F, Scalar(std::numeric_limits<double>::quiet_NaN()));
     for (int c = 0; c < d; ++c)
     {
-        const std::vector<double> v = sortedColumn(Y, ok, c);
+        std::vector<double> v = goodColumn(Y, ok, c);
         if (v.size() < 2)
             continue;
-        double sum = 0, sq = 0;
+        double sum = 0, sq = 0;  // in sample order
         for (double x : v)
             sum += x;
         const double mean = sum / v.size();
         for (double x : v)
             sq += (x - mean) * (x - mean);
+        selectCentralQuantiles(v, probability);  // the two quantiles below read only those ranks
         f.at<double>(c) = mean;
         f.at<double>(d + c) = std::sqrt(sq / (v.size() - 1));
         f.at<double>(2 * d + c) = quantileSorted(v, 0.5 * (1 - probability));
@@ -108,16 +211,6 @@ static void forEachRow(const std::vector<Mat>& blocks, F f)
     for (const Mat& Y : blocks)
         for (int i = 0; i < Y.rows; ++i)
             f(Y.ptr<double>(i));
-}
-
-//! Sorted values of column c of all rows of the blocks.
-static std::vector<double> sortedColumn(const std::vector<Mat>& blocks, int n, int c)
-{
-    std::vector<double> v;
-    v.reserve(n);
-    forEachRow(blocks, [&](const double* y) { v.push_back(y[c]); });
-    std::sort(v.begin(), v.end());
-    return v;
 }
 
 int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
@@ -186,7 +279,10 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        const std::vector<double> v = sortedColumn(blocks, n, c);
+        std::vector<double> v;
+        v.reserve(n);
+        forEachRow(blocks, [&](const double* y) { v.push_back(y[c]); });
+        selectCentralQuantiles(v, probability);  // quantileSorted() and quantileStdErr() below read only those
         mc.lower.at<double>(c) = quantileSorted(v, qlo);
         mc.upper.at<double>(c) = quantileSorted(v, qhi);
         mc.stderrLower.at<double>(c) = quantileStdErr(v, qlo);
@@ -212,15 +308,15 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
             }
             d2.at<double>(i++) = q;
         });
-        std::vector<double> sorted(d2.begin<double>(), d2.end<double>());
-        std::sort(sorted.begin(), sorted.end());
-        const boost::math::chi_squared_distribution<double> chi2((double)d);
+        // F is monotonic: the sorted F(d2) are F of the sorted d2, and values in [0, 1] sort in linear time.
+        std::vector<double> F(n);
+        const double* q = d2.ptr<double>();
+        for (int k = 0; k < n; ++k)
+            F[k] = chiSquaredCdf(q[k], d);
+        sortUnitInterval(F);
         double D = 0;
         for (int k = 0; k < n; ++k)
-        {
-            const double F = boost::math::cdf(chi2, std::max(0.0, sorted[k]));
-            D = std::max(D, std::max((k + 1.0) / n - F, F - (double)k / n));
-        }
+            D = std::max(D, std::max((k + 1.0) / n - F[k], F[k] - (double)k / n));
         mc.ksStatistic = D;
         // Kolmogorov's asymptotic 1% value for a fully specified distribution. Here the mean and covariance are
         // estimated from the same samples (the Lilliefors situation), which makes D smaller: simulated 1% values

@@ -2,6 +2,8 @@
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 #include "test_precomp.hpp"
 
+#include <boost/math/distributions/chi_squared.hpp>
+
 namespace opencv_test {
 namespace {
 
@@ -550,6 +552,69 @@ TEST(StereoUncertainty_LinearizationPropagator, nonZeroResidualWithCalibrationEr
             const Mat expected = finiteDifferenceCovariance(tri, p, errors);
             EXPECT_LE(maxAbs(Mat(u.covariance) - expected), 1e-5 * maxAbs(expected)) << name << " cost " << cost;
         }
+    }
+}
+
+/** Quantile q of sorted values, Hyndman-Fan type 7 (what MonteCarloStatistics documents), from a full sort. */
+double sortedQuantile(const std::vector<double>& v, double q)
+{
+    q = std::min(1.0, std::max(0.0, q));
+    const double h = (v.size() - 1) * q;
+    const size_t lo = (size_t)std::floor(h), hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (h - lo) * (v[hi] - v[lo]);
+}
+
+// The Monte Carlo statistics select their order statistics instead of sorting each column, and evaluate the
+// chi2 distribution function in closed form for d <= 8: the same bounds and standard errors bit for bit as a
+// full sort, and the Kolmogorov-Smirnov distance of Boost's chi2(d), for one point (d = 3) and two (d = 6).
+TEST(StereoUncertainty_MonteCarloPropagator, statisticsEqualThoseOfTheSortedSamples)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig, Mat(1, 1, CV_64F, Scalar(1.0)));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 20000;
+    mp.keepSamples = true;
+    const Ptr<MonteCarloPropagator> mc = MonteCarloPropagator::create(mp);
+    InputErrors e;
+    e.imagePointCov = Mat(1, 1, CV_64F, Scalar(100.0));  // 10 px: skewed, long-tailed depth
+    Mat p;
+    vconcat(imagePointsOf(*rig, Vec3d(100, -50, 2500)), imagePointsOf(*rig, Vec3d(-200, 80, 1500)), p);
+    for (int M : {1, 2})
+    {
+        const PointSetUncertainty u = mc->propagatePoints(tri, p.rowRange(0, M), e);
+        ASSERT_EQ(STATUS_OK, u.status);
+        const MonteCarloStatistics& s = u.monteCarlo;
+        const Mat& Y = s.samples;
+        ASSERT_EQ(3 * M, Y.cols);
+        const double P = s.probability, qlo = 0.5 * (1 - P), qhi = 0.5 * (1 + P);
+        for (int c = 0; c < Y.cols; ++c)
+        {
+            std::vector<double> v(Y.rows);
+            for (int i = 0; i < Y.rows; ++i)
+                v[i] = Y.at<double>(i, c);
+            std::sort(v.begin(), v.end());
+            const auto stderrAt = [&](double q) {
+                const double h = std::sqrt(q * (1 - q) / v.size());
+                return 0.5 * (sortedQuantile(v, q + h) - sortedQuantile(v, q - h));
+            };
+            EXPECT_EQ(sortedQuantile(v, qlo), s.lower.at<double>(c)) << M << " " << c;
+            EXPECT_EQ(sortedQuantile(v, qhi), s.upper.at<double>(c)) << M << " " << c;
+            EXPECT_EQ(stderrAt(qlo), s.stderrLower.at<double>(c)) << M << " " << c;
+            EXPECT_EQ(stderrAt(qhi), s.stderrUpper.at<double>(c)) << M << " " << c;
+        }
+        std::vector<double> d2(s.mahalanobis.begin<double>(), s.mahalanobis.end<double>());
+        ASSERT_EQ((size_t)Y.rows, d2.size());
+        std::sort(d2.begin(), d2.end());
+        const boost::math::chi_squared_distribution<double> chi2(3.0 * M);
+        double D = 0;
+        const double n = (double)d2.size();
+        for (size_t k = 0; k < d2.size(); ++k)
+        {
+            const double F = boost::math::cdf(chi2, std::max(0.0, d2[k]));
+            D = std::max(D, std::max((k + 1) / n - F, F - k / n));
+        }
+        EXPECT_NEAR(D, s.ksStatistic, 1e-13) << M;
+        EXPECT_GT(s.ksStatistic, 1e-3) << M;  // a real distance (the depth is skewed at 10 px), not 0
     }
 }
 

@@ -61,6 +61,7 @@ struct View
     bool tilted = false;     //!< taux or tauy nonzero
     bool nonRadial = false;  //!< any of p1 p2 s1 s2 s3 s4 nonzero
     bool checkFold = false;  //!< check the fold per point too (det of the Jacobian): nonRadial, or a radial part that may fold
+    bool radialMayFold = false;  //!< the radial part may fold (radialFoldR2())
     double foldR2 = 0;       //!< r^2 (undistorted, normalized) where the radial distortion folds; +inf if never
     double foldRd = 0;       //!< the distorted radius there (+inf at a pole of the rational factor)
     Matx33d R;               //!< Rodrigues(rvec)
@@ -348,16 +349,21 @@ void checkImageSize(const Size& s, const String& name)
                                           s.height));
 }
 
-//! The derived quantities of the distortion coefficients p.k (flags, fold radius, tilt matrices).
-void deriveDistortion(const ViewParams& p, View& V)
+//! Indices in ViewParams::k of the radial coefficients k1 k2 k3 k4 k5 k6 (what radialFoldR2() reads).
+const int kRadialCoeffs[6] = {0, 1, 4, 5, 6, 7};
+
+/** The derived quantities of the distortion coefficients p.k (flags, fold radius, tilt matrices); the fold radius
+only when `radial` (the radial coefficients changed), the tilt matrices only when `tilt` (taux or tauy did). */
+void deriveDistortion(const ViewParams& p, View& V, bool radial = true, bool tilt = true)
 {
     V.rational = p.k[5] != 0 || p.k[6] != 0 || p.k[7] != 0;
     V.tilted = p.k[12] != 0 || p.k[13] != 0;
     V.nonRadial = p.k[2] != 0 || p.k[3] != 0 || p.k[8] != 0 || p.k[9] != 0 || p.k[10] != 0 || p.k[11] != 0;
-    bool radialMayFold = false;
-    V.foldR2 = radialFoldR2(p.k, V.foldRd, radialMayFold);
-    V.checkFold = V.nonRadial || radialMayFold;
-    tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
+    if (radial)
+        V.foldR2 = radialFoldR2(p.k, V.foldRd, V.radialMayFold);
+    V.checkFold = V.nonRadial || V.radialMayFold;
+    if (tilt)
+        tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
 }
 
 //! The derived quantities of the rotation vector p.rvec: R and dR/dr.
@@ -398,11 +404,15 @@ the UT); the same values, as each is the same function of the same parameters. *
 void updateView(const ViewParams& p, View& V)
 {
     const bool distortion = !std::equal(p.k, p.k + kMaxDistCoeffs, V.p.k);
+    bool radial = false;
+    for (const int i : kRadialCoeffs)
+        radial = radial || p.k[i] != V.p.k[i];
+    const bool tilt = p.k[12] != V.p.k[12] || p.k[13] != V.p.k[13];
     const bool rotation = p.rvec != V.p.rvec;
     const bool pose = rotation || p.t != V.p.t || p.fx != V.p.fx || p.fy != V.p.fy;
     V.p = p;
     if (distortion)
-        deriveDistortion(p, V);
+        deriveDistortion(p, V, radial, tilt);
     if (rotation)
         deriveRotation(p, V);
     if (pose)

@@ -67,6 +67,7 @@ static Plane makePlane(const Vec3d& normal, double offset, const char* normalFie
 
 void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* startsOf)
 {
+    haveAssigned_ = false;  // until assignParams() has set it: a throw below leaves a model only this repairs
     checkFinite(g.fx, "fx");
     checkFinite(g.fy, "fy");
     checkFinite(g.cx, "cx");
@@ -97,10 +98,6 @@ void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* starts
     planes[1][0] = makePlane(g.view1Plane1Normal, g.view1Plane1Offset, "view1Plane1Normal", "view1Plane1Offset");
     planes[1][1] = makePlane(g.view1Plane2Normal, g.view1Plane2Offset, "view1Plane2Normal", "view1Plane2Offset");
 
-    Matx33d R;
-    Matx<double, 3, 9> dR;
-    Rodrigues(g.lensFromWorldRotation, R, dR);
-
     Geometry stored = g;
     Vec3d* normals[2][2] = { { &stored.view0Plane1Normal, &stored.view0Plane2Normal },
                              { &stored.view1Plane1Normal, &stored.view1Plane2Normal } };
@@ -115,16 +112,10 @@ void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* starts
             ch_[i].plane[j] = planes[i][j];
         }
 
+    // The rotation of this model's own geometry is kept when it does not change (assignParams()).
+    const bool sameRotation = startsOf == this && g.lensFromWorldRotation == g_.lensFromWorldRotation;
     g_ = stored;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-        {
-            R_(r, c) = R(r, c);
-            for (int j = 0; j < 3; ++j)
-                dR_[j](r, c) = dR(j, 3 * r + c);
-        }
-    t_ = V3(g.lensFromWorldTranslation[0], g.lensFromWorldTranslation[1], g.lensFromWorldTranslation[2]);
-    identityE_ = g.lensFromWorldRotation == Vec3d() && g.lensFromWorldTranslation == Vec3d();
+    setPose(g.lensFromWorldRotation, g.lensFromWorldTranslation, !sameRotation);
     static const char* const planeFields[2][2] = { { "view0Plane1Normal/view0Plane1Offset",
                                                      "view0Plane2Normal/view0Plane2Offset" },
                                                    { "view1Plane1Normal/view1Plane1Offset",
@@ -160,6 +151,38 @@ void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* starts
         else
             buildStart(view);
     }
+}
+
+void PrismModelImpl::setPose(const Vec3d& rotation, const Vec3d& translation, bool rotationChanged)
+{
+    g_.lensFromWorldRotation = rotation;
+    g_.lensFromWorldTranslation = translation;
+    if (rotationChanged)
+    {
+        Matx33d R;
+        Matx<double, 3, 9> dR;
+        Rodrigues(rotation, R, dR);
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+            {
+                R_(r, c) = R(r, c);
+                for (int j = 0; j < 3; ++j)
+                    dR_[j](r, c) = dR(j, 3 * r + c);
+            }
+    }
+    t_ = V3(translation[0], translation[1], translation[2]);
+    identityE_ = rotation == Vec3d() && translation == Vec3d();
+}
+
+//! Whether a and b differ at most in the lensFromWorld pose (all else bit for bit the same).
+static bool sameExceptPose(const PrismModel::Geometry& a, const PrismModel::Geometry& b)
+{
+    return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.skew == b.skew && a.k1 == b.k1 &&
+           a.k2 == b.k2 && a.imageSize == b.imageSize && a.uSplit == b.uSplit && a.glassIndex == b.glassIndex &&
+           a.view0Plane1Normal == b.view0Plane1Normal && a.view0Plane1Offset == b.view0Plane1Offset &&
+           a.view0Plane2Normal == b.view0Plane2Normal && a.view0Plane2Offset == b.view0Plane2Offset &&
+           a.view1Plane1Normal == b.view1Plane1Normal && a.view1Plane1Offset == b.view1Plane1Offset &&
+           a.view1Plane2Normal == b.view1Plane2Normal && a.view1Plane2Offset == b.view1Plane2Offset;
 }
 
 std::vector<String> PrismModelImpl::paramNames() const
@@ -263,6 +286,15 @@ bool PrismModelImpl::assignParams(const double* k)
     int bad;
     if (!geometryFromParams(k, g, bad))
         return false;
+    if (haveAssigned_ && sameExceptPose(g, assigned_))
+    {
+        // Only the lens pose moved since the last assignment (a drawn lensFromWorld): the channels (planes, traced
+        // centre rays, starts) are in the lens frame and stay; setGeometry() would redo them, and validate, to
+        // the same values.
+        setPose(g.lensFromWorldRotation, g.lensFromWorldTranslation, g.lensFromWorldRotation != g_.lensFromWorldRotation);
+        assigned_ = g;
+        return true;
+    }
     try
     {
         setGeometry(g, this);  // keeps this model's ray-aiming starts, as withParams() keeps the source's
@@ -271,6 +303,10 @@ bool PrismModelImpl::assignParams(const double* k)
     {
         return false;  // e.g. a plane out of the field of view: withParams() throws the same
     }
+    // The geometry as the parameters give it (g_ holds the planes as validated, which may differ from it in the
+    // last bit), to compare the next assignment with.
+    assigned_ = g;
+    haveAssigned_ = true;
     return true;
 }
 

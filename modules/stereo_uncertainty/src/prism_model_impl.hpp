@@ -136,6 +136,8 @@ public:
 
 private:
     void setGeometry(const Geometry& g, const PrismModelImpl* startsOf = 0);
+    //! g_'s lensFromWorld pose and R_, dR_ (Rodrigues, only when rotationChanged), t_, identityE_ from it.
+    void setPose(const Vec3d& rotation, const Vec3d& translation, bool rotationChanged);
     //! The geometry of parameters p (withParams()); false with `bad` the first entry withParams() rejects.
     bool geometryFromParams(const double* p, Geometry& g, int& bad) const;
     void buildStart(int view);
@@ -160,6 +162,8 @@ private:
     V3 t_;                 // lensFromWorld translation, mm
     M3 dR_[3];             // dR / d rvec_j
     bool identityE_ = true;
+    Geometry assigned_;          // the geometry of the last assignParams() (from its parameters), when
+    bool haveAssigned_ = false;  // no setGeometry() came after it: the next may then move the pose alone
 };
 
 }  // namespace prism

@@ -96,6 +96,9 @@ private:
         const int L = 2 * m + 1, q = g.dims();
         Mat G(L, q, CV_64F);
         std::vector<int> st(L, STATUS_OK);
+        // One run of consecutive sigma points per thread, each on one model copy updated in place (a stripe per
+        // sigma point would copy the model, and re-derive it in full, for each); the result of a sigma point
+        // does not depend on the run it is in.
         parallel_for_(Range(0, L), [&](const Range& r) {
             detail::PointSetProblem::CalibrationSample calibration(prob);
             AutoBuffer<double, 48> y(3 * prob.numPoints());
@@ -120,7 +123,7 @@ private:
                 if (st[l] == STATUS_OK)
                     st[l] = g.value(y.data(), G.ptr<double>(l));
             }
-        });
+        }, std::max(1, getNumThreads()));
         for (int l = 0; l < L; ++l)
             if (st[l] != STATUS_OK)
             {

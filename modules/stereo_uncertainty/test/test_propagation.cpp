@@ -419,6 +419,72 @@ Mat relativeParamCov(const ImageFormationModel& model)
     return Mat::diag(sd.mul(sd));
 }
 
+// With calibration error each sigma point's model is the propagator's copy updated in place (only the parts of
+// a view, or of the prism's channels, whose parameters changed; the prism's pose alone without retracing its
+// planes): the UT mean must be the weighted sum of T with withParams() models at the public sigmaPoints() of
+// (p, k) bit for bit. Sigma_k: all parameters, and the prism's lensFromWorld pose alone (its fast path).
+TEST(StereoUncertainty_UnscentedPropagator, sigmaPointModelsUpdatedInPlaceAreWithParamsModels)
+{
+    for (const char* name : {"paper-rig", "paper-endoscope", "paper-endoscope-pose"})
+    {
+        const bool rig = std::string(name) == "paper-rig", poseOnly = std::string(name) == "paper-endoscope-pose";
+        const Ptr<ImageFormationModel> model = builtinModel(rig ? "paper-rig" : "paper-endoscope");
+        const double sp = rig ? 1.0 : 0.3;
+        const Ptr<Triangulator> tri = Triangulator::create(model, Mat(1, 1, CV_64F, Scalar(sp * sp)));
+        const Mat p = imagePointsOf(*model, rig ? Vec3d(100, -50, 2000) : Vec3d(-1, 0.5, 25));
+        InputErrors e;
+        e.imagePointCov = Mat(1, 1, CV_64F, Scalar(sp * sp));
+        e.paramCov = relativeParamCov(*model);
+        if (poseOnly)
+            for (int i = 0; i < 20; ++i)  // PrismModel's parameters 20..25: lensFromWorld rx ry rz tx ty tz
+                e.paramCov.at<double>(i, i) = 0;
+        const Ptr<UnscentedPropagator> ut = UnscentedPropagator::create();
+        // One thread: the sigma points in sequence on one model copy (each thread's copy sees a run of them).
+        setNumThreads(1);
+        const PointUncertainty u = ut->propagatePoint(tri, p, e);
+        setNumThreads(-1);
+        ASSERT_EQ(STATUS_OK, u.status) << name;
+        const PointUncertainty uThreads = ut->propagatePoint(tri, p, e);
+        Mat k0;
+        model->getParams(k0);
+        std::vector<int> active;
+        for (int i = 0; i < k0.rows; ++i)
+            if (e.paramCov.at<double>(i, i) > 0)
+                active.push_back(i);
+        const int mk = (int)active.size();
+        Mat mean(4 + mk, 1, CV_64F), cov = Mat::zeros(4 + mk, 4 + mk, CV_64F);
+        for (int a = 0; a < 4; ++a)
+        {
+            mean.at<double>(a) = p.at<double>(a);
+            cov.at<double>(a, a) = sp * sp;
+        }
+        for (int a = 0; a < mk; ++a)
+        {
+            mean.at<double>(4 + a) = k0.at<double>(active[a]);
+            cov.at<double>(4 + a, 4 + a) = e.paramCov.at<double>(active[a], active[a]);
+        }
+        Mat X, wm, wc;
+        ut->sigmaPoints(mean, cov, X, wm, wc);
+        Vec3d expected(0, 0, 0);
+        for (int l = 0; l < X.rows; ++l)
+        {
+            Mat k = k0.clone();
+            for (int a = 0; a < mk; ++a)
+                k.at<double>(active[a]) = X.at<double>(l, 4 + a);
+            const Ptr<Triangulator> t = Triangulator::create(model->withParams(k), e.imagePointCov);
+            Vec3d x;
+            ASSERT_EQ(STATUS_OK, t->triangulatePoint(X.ptr<double>(l), x)) << name << " " << l;
+            for (int a = 0; a < 3; ++a)
+                expected[a] += wm.at<double>(l) * x[a];
+        }
+        for (int a = 0; a < 3; ++a)
+        {
+            EXPECT_EQ(expected[a], u.mean[a]) << name << " component " << a;
+            EXPECT_EQ(expected[a], uThreads.mean[a]) << name << " component " << a << ", default threads";
+        }
+    }
+}
+
 /** dx^/dp and dx^/dk by central differences of the triangulator itself (T as a black box, re-solved for
 each perturbed input from the nominal estimate), and the covariance they give. */
 Mat finiteDifferenceCovariance(const Ptr<Triangulator>& tri, const Mat& p, const InputErrors& errors)

@@ -42,10 +42,16 @@ public:
     means theta below 1.4e-6 rad. */
     bool solve(Vec3d& x) const
     {
-        double largest, smallest;
-        extremeEigenvalues(A_, largest, smallest);
-        if (!(smallest > 1e-12 * largest))
-            return false;
+        // The largest eigenvalue is at most the trace: smallest > 1e-12 tr decides without it (no acos / cos,
+        // a tenth of an unscented transform's time), the same decision as the test against the largest.
+        const double smallest = smallestEigenvalue(A_);
+        if (!(smallest > 1e-12 * trace(A_)))
+        {
+            double largest, s;
+            extremeEigenvalues(A_, largest, s);
+            if (!(smallest > 1e-12 * largest))
+                return false;
+        }
         x = A_.solve(b_, DECOMP_CHOLESKY);
         return true;
     }
@@ -58,11 +64,7 @@ public:
     precision of det (not the absolute 1e-16 tr of a decomposition) when l_min is tiny. */
     static void extremeEigenvalues(const Matx33d& A, double& largest, double& smallest)
     {
-        const double tr = trace(A);
-        const double m2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) + A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0) +
-                          A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
-        const double det = determinant(A);
-        const double q = tr / 3;
+        const double q = trace(A) / 3;
         const Matx33d B = A - q * Matx33d::eye();
         const double p2 = B.dot(B);  // |A - q I|_F^2
         if (!(p2 > 0))
@@ -74,6 +76,16 @@ public:
         const double halfDetB = 0.5 * determinant(B * (1.0 / p));
         const double phi = std::acos(std::min(1.0, std::max(-1.0, halfDetB))) / 3;
         largest = q + 2 * p * std::cos(phi);
+        smallest = smallestEigenvalue(A);
+    }
+
+    //! The smallest eigenvalue of extremeEigenvalues() (Newton's method on the characteristic polynomial from 0).
+    static double smallestEigenvalue(const Matx33d& A)
+    {
+        const double tr = trace(A);
+        const double m2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) + A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0) +
+                          A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+        const double det = determinant(A);
         double l = 0;
         for (int it = 0; it < 6; ++it)
         {
@@ -85,7 +97,7 @@ public:
                 break;
             l = next;
         }
-        smallest = l;
+        return l;
     }
 
 private:

@@ -11,6 +11,7 @@
 #include "array_utils.hpp"
 #include "in_place_params.hpp"
 #include "persistence.hpp"
+#include "projection_hessian.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -128,6 +129,41 @@ inline Vec2d distortionPartial(int i, const DistTerms& d)
     case 10: return Vec2d(0, d.r2);
     default: return Vec2d(0, d.r4);
     }
+}
+
+/** The Hessians H[c] = d2 (xd0, yd0)[c] / d(x, y)2 of OpenCV's distortion at the terms d of (x, y), s = r2:
+the radial factor g(s) = N(s)/D(s) with g' = (N' - g D')/D, g'' = (N'' - 2 g' D' - g D'')/D, ds/da_i = 2 a_i;
+(a_c g)_ij = g' (delta_ci s_j + delta_cj s_i) + a_c (g'' s_i s_j + 2 g' delta_ij); the tangential and
+thin-prism terms are polynomials (s^2)_ij = 8 a_i a_j + 4 s delta_ij. */
+inline void distortionHessian(const View& V, const DistTerms& d, Matx22d H[2])
+{
+    const double* k = V.p.k;
+    const double s = d.r2, g = d.g, inv = d.icdist2;
+    const double dN = k[0] + 2 * k[1] * s + 3 * k[4] * s * s, ddN = 2 * k[1] + 6 * k[4] * s;
+    const double dD = k[5] + 2 * k[6] * s + 3 * k[7] * s * s, ddD = 2 * k[6] + 6 * k[7] * s;
+    const double g1 = (dN - g * dD) * inv, g2 = (ddN - 2 * g1 * dD - g * ddD) * inv;
+    const double a[2] = {d.x, d.y}, si[2] = {2 * d.x, 2 * d.y};
+    for (int c = 0; c < 2; ++c)
+        for (int i = 0; i < 2; ++i)
+            for (int j = 0; j < 2; ++j)
+                H[c](i, j) = g1 * ((c == i ? si[j] : 0.) + (c == j ? si[i] : 0.)) +
+                             a[c] * (g2 * si[i] * si[j] + (i == j ? 2 * g1 : 0.)) +
+                             k[8 + 2 * c] * (i == j ? 2. : 0.) +
+                             k[9 + 2 * c] * (8 * a[i] * a[j] + (i == j ? 4 * s : 0.));
+    // p1 (k[2]): 2xy in xd0, x^2 + 3y^2 in yd0; p2 (k[3]): 3x^2 + y^2 in xd0, 2xy in yd0
+    H[0] += Matx22d(6 * k[3], 2 * k[2], 2 * k[2], 2 * k[3]);
+    H[1] += Matx22d(2 * k[2], 2 * k[3], 2 * k[3], 6 * k[2]);
+}
+
+/** The Hessians H[r] = d2 h_r / da2 of the dehomogenized homography h(a) = (q0/q2, q1/q2), q = T (a, 1):
+-(T_rc T_2d + T_rd T_2c) / q2^2 + 2 q_r T_2c T_2d / q2^3. */
+inline void homographyHessian(const Matx33d& T, const Vec3d& q, Matx22d H[2])
+{
+    const double inv = q[2] != 0 ? 1. / q[2] : 1.;  // as applyHomography()
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c)
+            for (int e = 0; e < 2; ++e)
+                H[r](c, e) = -(T(r, c) * T(2, e) + T(r, e) * T(2, c)) * inv * inv + 2 * q[r] * T(2, c) * T(2, e) * inv * inv * inv;
 }
 
 /** The squared radius s* = r*^2 (undistorted, normalized) up to which the radial part of the distortion,
@@ -500,7 +536,8 @@ ViewParams readView(const FileNode& v, const String& name)
 
 // ---- the model -----------------------------------------------------------------------------------------------
 
-class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel, public detail::InPlaceParams
+class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel, public detail::InPlaceParams,
+                                     public detail::ProjectionHessian
 {
 public:
     PinholeRigModel_Impl() {}
@@ -700,6 +737,59 @@ public:
                 r1[o + 3 + k] = Jc(1, k);
             }
         }
+        return STATUS_OK;
+    }
+
+    /** The chain rule of second order through X -> camera frame (linear) -> (x, y) = (X0/X2, X1/X2) -> the
+    distortion D -> the tilt h -> the camera matrix Ja (linear), for the weighted sum f = w^T (u, v): with the
+    weights wt = Jt^T Ja^T w on D's components, d2f/da2 = Jd^T (sum_r (Ja^T w)_r d2h_r/de2) Jd + sum_c wt_c d2D_c/da2
+    and df/da = Jd^T wt; through the perspective division (d2x/dXc0 dXc2 = -1/z^2, d2x/dXc2^2 = 2x/z^2, the same
+    for y) that is, with d2f/da2 = [a b; b c], g = df/da,
+    Hc = [a, b, -(a x + b y) - g0; b, c, -(b x + c y) - g1; ., ., a x^2 + 2 b x y + c y^2 + 2 (x g0 + y g1)] / z^2,
+    and H = R^T Hc R. The status checks are projectPoint()'s, but its pixel is not formed. */
+    int projectPointHessian(int view, const Vec3d& X, const Vec2d& w, Matx33d& hessian) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        const ViewParams& p = V.p;
+        if (!(std::isfinite(X[0]) && std::isfinite(X[1]) && std::isfinite(X[2])))
+            return STATUS_INVALID_INPUT;
+        const Vec3d xc = V.R * X + p.t;
+        if (!(xc[2] > 0))
+            return STATUS_BEHIND_VIEW;
+        const double iz = 1. / xc[2];
+        const double x = xc[0] * iz, y = xc[1] * iz, r2 = x * x + y * y;
+        if (!std::isfinite(r2))
+            return STATUS_BEHIND_VIEW;
+        if (!(r2 < V.foldR2))
+            return STATUS_DISTORTION_FOLD;
+        DistTerms d;
+        Matx22d Jd;
+        distort(V, x, y, d, &Jd);
+        if (V.checkFold && !(Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0) > 0))
+            return STATUS_DISTORTION_FOLD;
+        const Vec2d wa(p.fx * w[0], p.skew * w[0] + p.fy * w[1]);  // Ja^T w
+        Matx22d HD[2];
+        distortionHessian(V, d, HD);
+        Vec2d wt = wa;
+        Matx22d Ha = Matx22d::zeros();
+        if (V.tilted)
+        {
+            Vec3d q;
+            Matx22d Jt, Ht[2];
+            applyHomography(V.tilt, d.xd0, d.yd0, q, &Jt);
+            if (!(q[2] > 0))
+                return STATUS_DISTORTION_FOLD;
+            homographyHessian(V.tilt, q, Ht);
+            wt = Jt.t() * wa;
+            Ha = Jd.t() * (wa[0] * Ht[0] + wa[1] * Ht[1]) * Jd;
+        }
+        Ha += wt[0] * HD[0] + wt[1] * HD[1];
+        const Vec2d g = Jd.t() * wt;
+        const double a = Ha(0, 0), b = 0.5 * (Ha(0, 1) + Ha(1, 0)), c = Ha(1, 1), iz2 = iz * iz;
+        const double h02 = -(a * x + b * y) - g[0], h12 = -(b * x + c * y) - g[1];
+        const double h22 = a * x * x + 2 * b * x * y + c * y * y + 2 * (x * g[0] + y * g[1]);
+        const Matx33d Hc(a * iz2, b * iz2, h02 * iz2, b * iz2, c * iz2, h12 * iz2, h02 * iz2, h12 * iz2, h22 * iz2);
+        hessian = V.R.t() * Hc * V.R;
         return STATUS_OK;
     }
 

@@ -131,6 +131,27 @@ nominal estimate, by the implicit function theorem (LinearizationPropagator, eq.
 budget's sensitivities. Returns a #Status. */
 int linearizePointSet(const PointSetProblem& problem, Mat& A, Mat& B);
 
+/** dx^/dp (3 x 2N, row-major, into A) of one point by the implicit function theorem at its estimate x = T(p),
+for the triangulator's model, (resolved) cost and whitener W: linearizePointSet() of that point without
+calibration error. Returns a #Status. */
+int linearizePoint(const ImageFormationModel& model, const ProjectionHessian* second, int cost, const Mat& W,
+                   const double* p, const Vec3d& x, double* A);
+
+/** Implemented by propagators with a direct path for ErrorPropagator::propagatePoint(): one point of the
+triangulator's model, without the PointSetProblem's Mat inputs, copies and validations. */
+class SinglePointPropagation
+{
+public:
+    virtual ~SinglePointPropagation() {}
+    /** propagatePoint(triangulator, imagePoints, errors, truePoint) into u; false (u untouched) for inputs the
+    direct path does not take, which the general path then handles (including the exceptions for bad ones). */
+    virtual bool propagateSinglePoint(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
+                                      const InputErrors& errors, InputArray truePoint, PointUncertainty& u) const = 0;
+};
+
+//! The propagator's direct path, or null (propagators of other classes).
+const SinglePointPropagation* singlePointPropagation(const ErrorPropagator& propagator);
+
 //! Throws StsOutOfRange naming options.probability unless it is 0 (the propagator's own) or in (0, 1).
 void checkPropagationOptions(const PropagationOptions& options);
 

@@ -99,12 +99,16 @@ PointUncertainty ErrorPropagator::propagatePoint(const Ptr<Triangulator>& triang
 {
     if (!triangulator)
         CV_Error(Error::StsNullPtr, "triangulator must not be null");
+    PointUncertainty u;  // the one result object (returned in place: its eight Mats are not moved)
+    const detail::SinglePointPropagation* direct = detail::singlePointPropagation(*this);
+    if (direct && direct->propagateSinglePoint(triangulator, imagePoints, errors, truePoint, u))
+        return u;
     const Mat p = detail::toColumnVector(imagePoints, "imagePoints");
     Mat tp;
     if (!truePoint.empty())
         tp = detail::toColumnVector(truePoint, "truePoint").reshape(1, 1);
     const PointSetUncertainty set = propagatePoints(triangulator, p.reshape(1, 1), errors, tp);
-    PointUncertainty u = set.point(0);
+    u = set.point(0);
     u.monteCarlo = set.monteCarlo;
     return u;
 }

@@ -39,12 +39,13 @@ public:
         whiten_ = detail::whitener(cov);
         sqrtCov_ = detail::squareRoot(cov);
         settings_ = detail::solverSettings(params);
+        second_ = dynamic_cast<const detail::ProjectionHessian*>(model.get());
     }
 
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
     int getCost() const CV_OVERRIDE { return cost_; }
     Mat getImagePointCov() const CV_OVERRIDE { return cov_.clone(); }
-    detail::TriangulatorInternals internals() const { return {&cov_, &whiten_, &sqrtCov_}; }
+    detail::TriangulatorInternals internals() const { return {&cov_, &whiten_, &sqrtCov_, second_}; }
     Params getParams() const CV_OVERRIDE { return params_; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.Triangulator"; }
 
@@ -59,6 +60,7 @@ private:
     Params params_;
     Mat cov_;     // Sigma_p, 2N x 2N
     Mat whiten_;  // Lp^-1, 2N x 2N lower triangular
+    const detail::ProjectionHessian* second_ = 0;  // model_ as a ProjectionHessian, or null
     Mat sqrtCov_;  // detail::squareRoot(cov_), the propagators' Lp
     detail::SolverSettings settings_;  // params_ with the criteria's defaults filled in
 };
@@ -173,8 +175,10 @@ int detail::triangulatePointWith(const ImageFormationModel& model, int cost, con
 
 detail::TriangulatorInternals detail::triangulatorInternals(const Triangulator& triangulator)
 {
-    const TriangulatorImpl* t = dynamic_cast<const TriangulatorImpl*>(&triangulator);
-    return t ? t->internals() : detail::TriangulatorInternals{0, 0, 0};
+    // TriangulatorImpl is final: comparing the type is the dynamic_cast, at a fraction of its cost (it is on
+    // the path of every propagatePoint()).
+    return typeid(triangulator) == typeid(TriangulatorImpl) ? static_cast<const TriangulatorImpl&>(triangulator).internals()
+                                                            : detail::TriangulatorInternals{0, 0, 0, 0};
 }
 
 namespace {

@@ -9,8 +9,9 @@ namespace stereo_uncertainty {
 namespace detail {
 
 int TriangulationProblem::init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
-                               bool withParamJacobians)
+                               bool withParamJacobians, bool backproject)
 {
+    CV_DbgAssert(backproject || cost == COST_REPROJECTION);
     model_ = &model;
     cost_ = cost;
     whiten_ = whiten;
@@ -20,8 +21,10 @@ int TriangulationProblem::init(const ImageFormationModel& model, int cost, const
         for (int b = 0; b < a && diagonalWhitener_; ++b)
             diagonalWhitener_ = whiten.at<double>(a, b) == 0;
     const int n = model.numViews(), np = model.numParams();
-    rays_.allocate(n);
     numViews_ = n;
+    if (!backproject)
+        return STATUS_OK;
+    rays_.allocate(n);
     const bool needJacobian = cost == COST_RAY_DISTANCE;
     for (int i = 0; i < n; ++i)
     {
@@ -101,6 +104,13 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
                 for (int b = 0; b < 3; ++b)
                     Je[3 * (2 * i + a) + b] = dy(a, b);
     }
+    whiten(e, Rx ? Je : 0, r, Rx);
+    return true;
+}
+
+void TriangulationProblem::whiten(const double* e, const double* Je, double* r, double* Rx) const
+{
+    const int n2 = 2 * numViews_;
     if (diagonalWhitener_)
     {
         const double* w = whiten_.ptr<double>();
@@ -112,7 +122,7 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
                 for (int b = 0; b < 3; ++b)
                     Rx[3 * a + b] = wa * Je[3 * a + b];
         }
-        return true;
+        return;
     }
     for (int a = 0; a < n2; ++a)
     {
@@ -136,7 +146,60 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
             Rx[3 * a + 2] = j2;
         }
     }
-    return true;
+}
+
+int TriangulationProblem::hessian(const Vec3d& x, const ProjectionHessian* second, double* r, double* Rx,
+                                  Matx33d& H) const
+{
+    const int n = numViews_, n2 = 2 * n;
+    if (cost_ == COST_REPROJECTION && !second)
+        return -1;
+    CV_DbgAssert(cost_ != COST_REPROJECTION || dynamic_cast<const ProjectionHessian*>(model_) == second);
+    if (!residual(x, r, Rx))
+        return 0;
+    // w = W^T r (W lower triangular): the weights of the unwhitened residual's second derivatives.
+    AutoBuffer<double, 8> wbuf(n2);
+    double* w = wbuf.data();
+    for (int b = 0; b < n2; ++b)
+    {
+        double acc = whiten_.at<double>(b, b) * r[b];
+        if (!diagonalWhitener_)
+            for (int a = b + 1; a < n2; ++a)
+                acc += whiten_.at<double>(a, b) * r[a];
+        w[b] = acc;
+    }
+    Matx33d S = Matx33d::zeros();
+    for (int i = 0; i < n; ++i)
+    {
+        const Vec2d wi(w[2 * i], w[2 * i + 1]);
+        if (cost_ == COST_REPROJECTION)
+        {
+            Matx33d Hi;
+            if (second->projectPointHessian(i, x, wi, Hi) != STATUS_OK)
+                return 0;
+            S += Hi;
+            continue;
+        }
+        // -(u v^T + v u^T), u = D^T G^T w_i, with D = dy_i/dx = -M^-1 (E^T + Q y v^T) as residual() has it.
+        const ViewRay& ray = rays_[i];
+        const Vec3d d = ray.c - x;
+        const Matx22d M = ray.P - ray.v.dot(d) * ray.Q;
+        const double det = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+        const Matx22d Minv(M(1, 1) / det, -M(0, 1) / det, -M(1, 0) / det, M(0, 0) / det);
+        const Vec2d y = Minv * (ray.Et * d);
+        const Matx23d D = -1.0 * (Minv * (ray.Et + (ray.Q * y) * ray.v.t()));
+        const Vec3d u = D.t() * ((Minv * ray.Q).t() * wi);
+        S -= u * ray.v.t() + ray.v * u.t();
+    }
+    for (int j = 0; j < 3; ++j)
+        for (int k = j; k < 3; ++k)
+        {
+            double acc = 0;
+            for (int a = 0; a < n2; ++a)
+                acc += Rx[3 * a + j] * Rx[3 * a + k];
+            H(j, k) = H(k, j) = acc + 0.5 * (S(j, k) + S(k, j));
+        }
+    return 1;
 }
 
 bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) const

@@ -19,8 +19,8 @@
 //    ray distance: dr/dp = W (beta_i = 0 kills the derivative of M; the basis' derivative gives the
 //                  -s E^T dv term already in M: dbeta/dp = M),
 //                  dr/dk = W M^-1 dbeta/dk, dbeta_i/dk = E_i^T dc_i/dk - s_i E_i^T dv_i/dk.
-// Away from a zero residual these are the Gauss-Newton parts only; the propagator then differentiates the
-// gradient numerically (see propagation.cpp).
+// Away from a zero residual these are the Gauss-Newton parts only; the linearization then takes H from
+// hessian() (closed form) and differentiates the gradient numerically where it must (linearization_propagator.cpp).
 #ifndef OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_PROBLEM_HPP
 #define OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_PROBLEM_HPP
 
@@ -28,6 +28,7 @@
 
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "opencv2/stereo_uncertainty/triangulation.hpp"
+#include "projection_hessian.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -91,14 +92,17 @@ struct ViewRay
     std::vector<double> dParams;  //!< d(c, v)/dk, 6 x numParams row-major (only when asked for)
 };
 
-class TriangulationProblem
+//! Exported for the white-box tests of its derivatives (test_triangulation_solver.cpp); not a public API.
+class CV_EXPORTS TriangulationProblem
 {
 public:
     /** Back-projects the 2N stacked image points p. `cost` is COST_REPROJECTION or COST_RAY_DISTANCE;
     `whiten` is W = Lp^-1 (2N x 2N). With `withParamJacobians` the rays' d(c, v)/dk are kept for
-    inputJacobians(). Returns a #Status (the first back-projection failure). */
+    inputJacobians(). With `backproject` false (COST_REPROJECTION only) there are no rays: residual(), hessian()
+    and inputJacobians() need none, midpoint() and inFrontOfAllViews() must not be called. Returns a #Status (the
+    first back-projection failure). */
     int init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
-             bool withParamJacobians = false);
+             bool withParamJacobians = false, bool backproject = true);
 
     //! Least-squares closest point to all rays; STATUS_PARALLEL_RAYS when it is not determined.
     int midpoint(Vec3d& x) const;
@@ -108,6 +112,17 @@ public:
     bool residual(const Vec3d& x, Mat& r, Mat* Rx) const;
     //! The same into caller buffers: r (2N values), Rx (2N x 3 row-major, or null). No allocation.
     bool residual(const Vec3d& x, double* r, double* Rx) const;
+
+    /** The residual r and Rx as residual() and, in closed form, H = dPhi/dx = Rx^T Rx + sum_a r_a d2r_a/dx2 of
+    Phi = Rx^T r (half the gradient of |r|^2): with w = W^T r,
+     - reprojection: sum_b w_b d2p^_b/dx2, from a model that implements ProjectionHessian;
+     - ray distance: d2y_i/dx_j dx_k = -(v_k G_i D_j + v_j G_i D_k) with G_i = M_i^-1 Q_i and D = dy_i/dx (the
+       ray is fixed, only s_i = v_i^T (c_i - x) in M_i and x itself vary), so the sum is -(u_i v_i^T + v_i u_i^T),
+       u_i = D^T G_i^T w_i.
+    `second` is the problem's model as a ProjectionHessian (the reprojection cost only; ignored otherwise).
+    Returns 1, 0 where the cost is undefined at x, or -1 (nothing computed) for a reprojection cost without
+    `second` (a model without closed-form second derivatives). */
+    int hessian(const Vec3d& x, const ProjectionHessian* second, double* r, double* Rx, Matx33d& H) const;
 
     /** dr/dp (2N x 2N) and, if Rk is not null, dr/dk (2N x numParams) at x: exact at a zero residual, the
     Gauss-Newton parts otherwise (see the file comment). Rk needs init(..., withParamJacobians = true). */
@@ -129,6 +144,9 @@ public:
     int cost() const { return cost_; }
 
 private:
+    //! r = W e and, if Rx, Rx = W Je (Je 2N x 3 row-major).
+    void whiten(const double* e, const double* Je, double* r, double* Rx) const;
+
     const ImageFormationModel* model_ = nullptr;
     int cost_ = COST_REPROJECTION;
     Mat whiten_;

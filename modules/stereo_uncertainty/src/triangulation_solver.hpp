@@ -15,6 +15,7 @@
 #ifndef OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
 #define OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
 
+#include "projection_hessian.hpp"
 #include "triangulation_problem.hpp"
 
 namespace cv {
@@ -72,6 +73,7 @@ struct TriangulatorInternals
     const Mat* imagePointCov;
     const Mat* whiten;
     const Mat* sqrtImagePointCov;
+    const ProjectionHessian* secondDerivatives;  //!< its model as a ProjectionHessian (null when it is none)
 };
 TriangulatorInternals triangulatorInternals(const Triangulator& triangulator);
 

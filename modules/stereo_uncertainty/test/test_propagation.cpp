@@ -1079,6 +1079,65 @@ TEST(StereoUncertainty_Propagation, emptyImagePointCovIsTheTriangulators)
     EXPECT_GT(maxAbs(Mat(weighted.covariance) - Mat(unweighted.covariance)), 1e-3 * maxAbs(Mat(weighted.covariance)));
 }
 
+TEST(StereoUncertainty_LinearizationPropagator, directSinglePointPathEqualsTheGeneralPathBitForBit)
+{
+    // propagatePoint() of one point with the triangulator's own Sigma_p takes a direct path (no PointSetProblem);
+    // it must give what propagatePoints() gives, bit for bit: noisy pixels (the closed-form Hessian), with and
+    // without an image bias and a true point, Sigma_p in each of its forms, for both costs and a correlated
+    // Sigma_p; and the statuses of failed points.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Mat covFull = (Mat_<double>(4, 4) << 1.0, 0.2, 0.05, 0, 0.2, 0.8, 0, 0.1, 0.05, 0, 1.2, -0.3, 0, 0.1, -0.3, 0.9);
+    const Mat covBlocks = (Mat_<double>(4, 2) << 1.0, 0.2, 0.2, 0.8, 1.2, -0.3, -0.3, 0.9);
+    const Ptr<ErrorPropagator> lin = LinearizationPropagator::create();
+    RNG rng(99);
+    int compared = 0;
+    for (const int cost : {COST_REPROJECTION, COST_RAY_DISTANCE})
+        for (int form = 0; form < 3; ++form)
+        {
+            Triangulator::Params params;
+            params.cost = cost;
+            const Mat triCov = form == 0 ? Mat(1, 1, CV_64F, Scalar(2.25)) : form == 1 ? covBlocks : covFull;
+            const Ptr<Triangulator> tri = Triangulator::create(rig, triCov, params);
+            for (int i = 0; i < 20; ++i)
+            {
+                const Vec3d X(rng.uniform(-300., 500.), rng.uniform(-400., 400.), rng.uniform(1000., 3000.));
+                Mat p = imagePointsOf(*rig, X).reshape(1, 1).clone();
+                for (int c = 0; c < 4; ++c)
+                    p.at<double>(c) += rng.gaussian(1.5);
+                InputErrors errors;
+                if (i % 2)
+                    errors.imagePointCov = triCov;
+                if (i % 3 == 0)
+                    errors.imagePointBias = (Mat_<double>(1, 4) << 0.3, -0.2, 0.1, 0.25);
+                const Mat truth = i % 4 == 0 ? Mat(Vec3d(X)).reshape(1, 1) : Mat();
+                const PointUncertainty a = lin->propagatePoint(tri, p, errors, truth);
+                const PointSetUncertainty b = lin->propagatePoints(tri, p, errors, truth);
+                ASSERT_EQ(b.status, a.status);
+                ASSERT_EQ(STATUS_OK, a.status);
+                const PointUncertainty bp = b.point(0);
+                for (int r = 0; r < 3; ++r)
+                {
+                    EXPECT_EQ(bp.mean[r], a.mean[r]);
+                    EXPECT_EQ(bp.bias[r], a.bias[r]);
+                    for (int c = 0; c < 3; ++c)
+                        EXPECT_EQ(bp.covariance(r, c), a.covariance(r, c));
+                }
+                ++compared;
+            }
+        }
+    EXPECT_EQ(120, compared);
+    // Rays that meet behind the cameras (one disparity sign of the two): the same status on both paths.
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    int failed = 0;
+    for (const Mat& q : {Mat((Mat_<double>(1, 4) << 1500, 600, 100, 600)), Mat((Mat_<double>(1, 4) << 100, 600, 1500, 600))})
+    {
+        const PointUncertainty a = lin->propagatePoint(tri, q, InputErrors());
+        EXPECT_EQ(lin->propagatePoints(tri, q, InputErrors()).status, a.status);
+        failed += a.status != STATUS_OK;
+    }
+    EXPECT_EQ(1, failed);
+}
+
 // ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----
 
 TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)

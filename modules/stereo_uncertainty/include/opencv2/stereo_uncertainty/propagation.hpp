@@ -270,9 +270,10 @@ bias = (dx^/dp) E[p - p-bar] + (dx^/dk) E[k - k-bar] (first order: zero for unbi
 At a zero residual (the true image points of a design study) the second-derivative terms of H and dPhi
 multiply r = 0 and vanish, so the general form is exactly the Gauss-Newton form of eq. (8)-(10) with the
 analytic Jacobians dr/dx, dr/dp, dr/dk — also for the ray-distance cost, whose weights depend on x (their
-derivatives multiply b = 0). With a non-zero residual (measured image points) H, dPhi/dp and dPhi/dk are
-computed by central differences of the analytic gradient Phi. With the triangulator's weights equal to
-Sigma_p this gives Sigma_x = N_p^-1 of eq. (8).
+derivatives multiply b = 0). With a non-zero residual (measured image points) the full H, dPhi/dp and dPhi/dk:
+H in closed form (the pinhole projection's second derivatives; the ray-distance cost's), dPhi/dp exactly for
+the reprojection cost, the rest by central differences of the analytic gradient Phi. With the triangulator's
+weights equal to Sigma_p this gives Sigma_x = N_p^-1 of eq. (8).
  */
 class CV_EXPORTS_W LinearizationPropagator : public ErrorPropagator
 {

@@ -365,12 +365,8 @@ Mat sandwich(const Mat& A, const Mat& S)
 }
 
 //! The n values of a 1-channel CV_64F continuous row or column vector, all finite, into out; false otherwise.
-bool readFiniteVector(InputArray a, int n, double* out)
+bool readFiniteVector(const Mat& m, int n, double* out)
 {
-    Mat copy;
-    if (a.kind() != _InputArray::MAT)
-        copy = a.getMat();
-    const Mat& m = a.kind() == _InputArray::MAT ? *static_cast<const Mat*>(a.getObj()) : copy;
     if (m.type() != CV_64FC1 || m.dims != 2 || (m.rows != 1 && m.cols != 1) || (int)m.total() != n ||
         !m.isContinuous())
         return false;
@@ -379,6 +375,14 @@ bool readFiniteVector(InputArray a, int n, double* out)
         if (!std::isfinite(out[i] = v[i]))
             return false;
     return true;
+}
+
+//! The same for an InputArray (a Mat is read in place, without a header copy).
+bool readFiniteVector(InputArray a, int n, double* out)
+{
+    if (a.kind() == _InputArray::MAT)
+        return readFiniteVector(*static_cast<const Mat*>(a.getObj()), n, out);
+    return readFiniteVector(a.getMat(), n, out);
 }
 
 /** Whether errors.imagePointCov `given` is empty or, in one of its per-point forms (InputErrors::imagePointCov),
@@ -394,19 +398,18 @@ bool isTriangulatorCov(const Mat& given, const Mat& cov)
     const bool scalar = given.rows == 1 && given.cols == 1, blocks = given.rows == n && given.cols == 2 && n != 2;
     if (!scalar && !blocks && !(given.rows == n && given.cols == n))
         return false;
+    const double v = given.ptr<double>()[0];
     for (int i = 0; i < n; ++i)
+    {
+        const double* c = cov.ptr<double>(i);
+        const double* g = given.ptr<double>(scalar ? 0 : i);
         for (int j = 0; j < n; ++j)
         {
-            double g = 0;
-            if (scalar)
-                g = i == j ? given.at<double>(0, 0) : 0.;
-            else if (blocks)
-                g = i / 2 == j / 2 ? given.at<double>(i, j % 2) : 0.;
-            else
-                g = given.at<double>(i, j);
-            if (!(g == cov.at<double>(i, j)))
+            const double gij = scalar ? (i == j ? v : 0.) : blocks ? (i / 2 == j / 2 ? g[j % 2] : 0.) : g[j];
+            if (!(gij == c[j]))
                 return false;
         }
+    }
     return true;
 }
 

@@ -131,6 +131,27 @@ inline Vec2d distortionPartial(int i, const DistTerms& d)
     }
 }
 
+/** The first step of projectPoint(): the normalized coordinates (x, y) = (Xc0, Xc1) / Xc2 of X in the view's
+frame and iz = 1 / Xc2, or the status of a point the view cannot image (not finite, behind it, numerically in
+its plane z = 0, beyond the radius where the radial distortion folds). */
+inline int normalizedPoint(const View& V, const Vec3d& X, double& iz, double& x, double& y)
+{
+    if (!(std::isfinite(X[0]) && std::isfinite(X[1]) && std::isfinite(X[2])))
+        return STATUS_INVALID_INPUT;
+    const Vec3d xc = V.R * X + V.p.t;
+    if (!(xc[2] > 0))
+        return STATUS_BEHIND_VIEW;
+    iz = 1. / xc[2];
+    x = xc[0] * iz;
+    y = xc[1] * iz;
+    const double r2 = x * x + y * y;
+    if (!std::isfinite(r2))
+        return STATUS_BEHIND_VIEW;  // x/z overflowed: the point is (numerically) in the plane z = 0
+    if (!(r2 < V.foldR2))
+        return STATUS_DISTORTION_FOLD;  // beyond the radius where the radial distortion folds over
+    return STATUS_OK;
+}
+
 /** The Hessians H[c] = d2 (xd0, yd0)[c] / d(x, y)2 of OpenCV's distortion at the terms d of (x, y), s = r2:
 the radial factor g(s) = N(s)/D(s) with g' = (N' - g D')/D, g'' = (N'' - 2 g' D' - g D'')/D, ds/da_i = 2 a_i;
 (a_c g)_ij = g' (delta_ci s_j + delta_cj s_i) + a_c (g'' s_i s_j + 2 g' delta_ij); the tangential and
@@ -661,17 +682,10 @@ public:
     {
         const View& V = viewAt(view);
         const ViewParams& p = V.p;
-        if (!(std::isfinite(X[0]) && std::isfinite(X[1]) && std::isfinite(X[2])))
-            return STATUS_INVALID_INPUT;
-        const Vec3d xc = V.R * X + p.t;
-        if (!(xc[2] > 0))
-            return STATUS_BEHIND_VIEW;
-        const double iz = 1. / xc[2];
-        const double x = xc[0] * iz, y = xc[1] * iz, r2 = x * x + y * y;
-        if (!std::isfinite(r2))
-            return STATUS_BEHIND_VIEW;  // x/z overflowed: the point is (numerically) in the plane z = 0
-        if (!(r2 < V.foldR2))
-            return STATUS_DISTORTION_FOLD;  // beyond the radius where the radial distortion folds over
+        double iz = 0, x = 0, y = 0;
+        const int st = normalizedPoint(V, X, iz, x, y);
+        if (st != STATUS_OK)
+            return st;
         const bool needJ = dPoint || dParams;
         DistTerms d;
         Matx22d Jd;
@@ -751,17 +765,10 @@ public:
     {
         const View& V = viewAt(view);
         const ViewParams& p = V.p;
-        if (!(std::isfinite(X[0]) && std::isfinite(X[1]) && std::isfinite(X[2])))
-            return STATUS_INVALID_INPUT;
-        const Vec3d xc = V.R * X + p.t;
-        if (!(xc[2] > 0))
-            return STATUS_BEHIND_VIEW;
-        const double iz = 1. / xc[2];
-        const double x = xc[0] * iz, y = xc[1] * iz, r2 = x * x + y * y;
-        if (!std::isfinite(r2))
-            return STATUS_BEHIND_VIEW;
-        if (!(r2 < V.foldR2))
-            return STATUS_DISTORTION_FOLD;
+        double iz = 0, x = 0, y = 0;
+        const int st = normalizedPoint(V, X, iz, x, y);
+        if (st != STATUS_OK)
+            return st;
         DistTerms d;
         Matx22d Jd;
         distort(V, x, y, d, &Jd);

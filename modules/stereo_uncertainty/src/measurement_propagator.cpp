@@ -207,10 +207,10 @@ private:
         u.stderrSigma = mc.stderrSigma.at<double>(0);
         u.stderrLower = mc.stderrLower.at<double>(0);
         u.stderrUpper = mc.stderrUpper.at<double>(0);
-        std::vector<double> v(mc.samples.begin<double>(), mc.samples.end<double>());
-        std::sort(v.begin(), v.end());
+        CV_Assert(mc.samples.type() == CV_64F && mc.samples.isContinuous());
+        std::vector<double> v(mc.samples.ptr<double>(), mc.samples.ptr<double>() + mc.samples.total());
+        detail::sampleSkewness(v, u.skewness, u.stderrSkewness);  // in sample order, before v is reordered
         detail::shortestCoverageInterval(v, P, u.shortestInterval, u.stderrShortestLower, u.stderrShortestUpper);
-        detail::sampleSkewness(v, u.skewness, u.stderrSkewness);
         detail::histogram(v, params_.histogramBins, u.histogramCounts, u.histogramEdges);
         if (params_.keepSamples)
             u.samples = mc.samples;

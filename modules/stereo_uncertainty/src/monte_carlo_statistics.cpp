@@ -9,6 +9,22 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
+void sortTails(std::vector<double>& v, size_t k)
+{
+    const size_t n = v.size();
+    if (2 * (k + 1) >= n)
+    {
+        std::sort(v.begin(), v.end());
+        return;
+    }
+    // nth_element puts rank k at its place with the smaller values before it (unordered): O(n), then only
+    // the k + 1 values of each tail are sorted.
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    std::sort(v.begin(), v.begin() + k);
+    std::nth_element(v.begin() + k + 1, v.end() - 1 - k, v.end());
+    std::sort(v.end() - k, v.end());
+}
+
 //! Good values of column c (all rows when ok is empty), in sample order.
 static std::vector<double> goodColumn(const Mat& Y, const std::vector<uchar>& ok, int c)
 {
@@ -330,13 +346,15 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     return STATUS_OK;
 }
 
-void shortestCoverageInterval(const std::vector<double>& v, double probability, Interval& interval,
+void shortestCoverageInterval(std::vector<double>& v, double probability, Interval& interval,
                               double& stderrLower, double& stderrUpper)
 {
     const int n = (int)v.size();
     // GUM S1 7.7.2: q = int(P n + 1/2) samples apart; the shortest of [y_(i), y_(i+q)].
     int q = (int)std::floor(probability * n + 0.5);
     q = std::min(std::max(q, 1), n - 1);
+    // Ranks 0 .. n-1-q and q .. n-1, and the standard errors' (at most (n-1) sqrt(1/(4n)) + 1 beyond).
+    sortTails(v, (size_t)(n - 1 - q) + (size_t)std::ceil(0.5 * std::sqrt((double)n)) + 2);
     int best = 0;
     for (int i = 1; i + q < n; ++i)
         if (v[i + q] - v[i] < v[best + q] - v[best])
@@ -382,12 +400,13 @@ void sampleSkewness(const std::vector<double>& v, double& skewness, double& stde
 
 void histogram(const std::vector<double>& v, int bins, Mat& counts, Mat& edges)
 {
-    const double lo = v.front(), width = std::max(v.back() - v.front(), std::numeric_limits<double>::min());
+    const auto range = std::minmax_element(v.begin(), v.end());
+    const double lo = *range.first, hi = *range.second, width = std::max(hi - lo, std::numeric_limits<double>::min());
     counts = Mat::zeros(1, bins, CV_32S);
     edges.create(1, bins + 1, CV_64F);
     for (int b = 0; b <= bins; ++b)
         edges.at<double>(b) = lo + width * b / bins;
-    edges.at<double>(bins) = v.back();
+    edges.at<double>(bins) = hi;
     for (double x : v)
         ++counts.at<int>(std::min(bins - 1, (int)((x - lo) / width * bins)));
 }

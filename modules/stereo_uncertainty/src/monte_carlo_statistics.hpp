@@ -18,6 +18,11 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
+/** Puts the k + 1 smallest and the k + 1 largest values of v at their sorted positions (ranks 0 .. k and
+n-1-k .. n-1 hold what a sorted v holds there), the others in between in no order: O(n) + O(k log k), where
+the statistics need only order statistics near the ends. Sorts all of v when 2 (k + 1) >= n. */
+void sortTails(std::vector<double>& v, size_t k);
+
 //! Quantile q of sorted values, linear interpolation between order statistics (Hyndman-Fan type 7).
 double quantileSorted(const std::vector<double>& v, double q);
 
@@ -44,16 +49,16 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
                         bool keepSamples, Mat& mean, Mat& covariance, MonteCarloStatistics& stats,
                         bool mahalanobisTest = true);
 
-/** The shortest coverage interval of sorted samples v (JCGM 101:2008, GUM S1 7.7.2): of the intervals
+/** The shortest coverage interval of samples v (JCGM 101:2008, GUM S1 7.7.2): of the intervals
 [v_(i), v_(i+q)], q = round(P n), the shortest, with the standard errors of its bounds (those of the sample
-quantiles at their ranks). */
-void shortestCoverageInterval(const std::vector<double>& v, double probability, Interval& interval,
+quantiles at their ranks). Reorders v: sorts the tails it needs (sortTails()), not all of it. */
+void shortestCoverageInterval(std::vector<double>& v, double probability, Interval& interval,
                               double& stderrLower, double& stderrUpper);
 
 /** Sample skewness m3 / m2^1.5 of v and its standard error (delta method); both 0 when v has no spread. */
 void sampleSkewness(const std::vector<double>& v, double& skewness, double& stderrSkewness);
 
-/** Histogram of sorted samples v over [v.front(), v.back()] in `bins` equal bins: counts 1 x bins CV_32S,
+/** Histogram of samples v (in any order) over [min, max] in `bins` equal bins: counts 1 x bins CV_32S,
 edges 1 x (bins + 1) CV_64F. */
 void histogram(const std::vector<double>& v, int bins, Mat& counts, Mat& edges);
 

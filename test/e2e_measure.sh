@@ -39,7 +39,7 @@ w = iu[1] - iu[0]
 assert abs(il[0] - iu[0]) < 0.01 * w and abs(il[1] - iu[1]) < 0.01 * w, (il, iu)
 # Point sampling: the sample-based fields and its check; its interval within 5% of the MC width of MC's.
 ps = m["point-sampling"]
-assert ps["samples"] == 20000 and ps["failed"] == 0, ps
+assert ps["samples"] == 4096 and ps["failed"] == 0, ps
 for f in ("shortest_interval", "stderr_interval", "skewness", "point_skewness"):
     assert f in ps, f
 assert 0 < ps["point_skewness"] < 0.3, ps["point_skewness"]

@@ -25,7 +25,7 @@ std::vector<OptionSpec> errorOptionSpecs()
          "include calibration error: Sigma_k from FILE (nodes calibration_covariance or calibration_std_deviations), "
          "or, with no value, the calibration file's own"},
         {"samples", "N", "100000", false, "Monte Carlo samples"},
-        {"point-samples", "N", "20000", false,
+        {"point-samples", "N", "4096", false,
          "point-sampling: samples of the points' joint Gaussian (the UT's, with --alpha --beta --kappa)"},
         {"max-point-skewness", "S", "0.4", false,
          "point-sampling: the limit of its Gaussian-points check; above it the result is flagged non_gaussian_points "

@@ -1,7 +1,7 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// Point sampling (2*10^4 samples of the UT's points through r) beside a 10^5-sample Monte Carlo of the same
+// Point sampling (its default 4096 randomized quasi-Monte Carlo samples of the UT's points through r) beside a 10^5-sample Monte Carlo of the same
 // measurement, both on all cores: the skewed segments of the reproduction, the endoscope's 1 mm x-segment at
 // z = 40 mm (sigma_p = 0.3 px) and the rig's 10 mm x-segment at z = 3 m (sigma_p = 1 px); Arg(1) adds the
 // calibration error of samples/data (SU_DATA_DIR, default samples/data: run from the repository's root).

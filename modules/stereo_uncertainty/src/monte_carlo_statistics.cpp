@@ -78,9 +78,10 @@ static void selectCentralQuantiles(std::vector<double>& v, double probability)
     size_t done = 0;  // v[0, done) holds its final values
     for (size_t i = 0; i < ranks.size();)
     {
-        // A cluster: ranks a .. b with no gap wider than the values a sort of the range would cost to select.
+        // A cluster: ranks a .. b with no gap wider than the values a sort of the range would cost to select
+        // (at most n / 16: for a few thousand samples the two tails are 0.95 n apart, cheaper to select apart).
         size_t j = i;
-        while (j + 1 < ranks.size() && ranks[j + 1] - ranks[j] <= 4096)
+        while (j + 1 < ranks.size() && ranks[j + 1] - ranks[j] <= std::min<size_t>(4096, n / 16))
             ++j;
         const size_t a = std::max(ranks[i], done), b = ranks[j];
         if (a <= b)

@@ -11,13 +11,41 @@
 #include "opencv2/stereo_uncertainty/point_sampling.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <boost/random/sobol.hpp>
 
 namespace cv {
 namespace stereo_uncertainty {
 
 namespace {
 
-const int kBlockSize = 1024;  // samples per random stream
+// Samples in kReplicates independent randomizations of a Sobol sequence: their scatter is the standard error.
+const int kReplicates = 8;
+
+typedef boost::random::qrng_detail::sobol_lattice<uint64, 64, boost::random::default_sobol_table> SobolLattice;
+
+/** Sobol points 0 .. count-1 in n dimensions (Joe and Kuo's direction numbers, boost's table), in Gray-code
+order (the same set), each coordinate XOR-ed with shift[a] (a random digital shift: every point is then
+uniform on the cube and the first 2^m points stay a (t, m, n)-net), as standard normals (AS 241): the n x count
+matrix Z, one column per point. */
+void shiftedSobolNormals(const SobolLattice& lattice, int n, const uint64* shift, int count, Eigen::MatrixXd& Z)
+{
+    Z.resize(n, count);
+    std::vector<uint64> x(n, 0);
+    for (int k = 0; k < count; ++k)
+    {
+        if (k > 0)
+        {
+            int j = 0;  // point k = point k-1 XOR direction number j, j the lowest set bit of k
+            while (!((k >> j) & 1))
+                ++j;
+            const auto v = lattice.iter_at((size_t)n * j);
+            for (int a = 0; a < n; ++a)
+                x[a] ^= v[a];
+        }
+        for (int a = 0; a < n; ++a)  // the upper 53 bits, centred in their cell: never 0 or 1
+            Z(a, k) = detail::standardNormalQuantile(((double)((x[a] ^ shift[a]) >> 11) + 0.5) * 0x1p-53);
+    }
+}
 
 void checkPointSamplingParams(const PointSamplingPropagator::Params& p)
 {
@@ -52,6 +80,28 @@ double predictedPointSkewness(const Mat& mean, const Mat& nominal, const Eigen::
         }
     }
     return worst;
+}
+
+/** The standard errors of MonteCarloStatistics from R replicates' figures (monteCarloFigures(): mean, sigma,
+lower, upper per component): each the standard deviation of the R values over sqrt(R). A replicate without
+two good samples has NaN figures: the i.i.d. standard errors are then kept. */
+void replicateStandardErrors(const std::vector<Mat>& figures, MonteCarloStatistics& mc)
+{
+    const int R = (int)figures.size(), d = figures[0].cols / 4;
+    Mat* out[4] = {&mc.stderrMean, &mc.stderrSigma, &mc.stderrLower, &mc.stderrUpper};
+    for (int f = 0; f < 4; ++f)
+        for (int c = 0; c < d; ++c)
+        {
+            double sum = 0, sq = 0;
+            for (const Mat& x : figures)
+                sum += x.at<double>(f * d + c);
+            const double m = sum / R;
+            for (const Mat& x : figures)
+                sq += (x.at<double>(f * d + c) - m) * (x.at<double>(f * d + c) - m);
+            const double se = std::sqrt(sq / (R - 1) / R);
+            if (std::isfinite(se))
+                out[f]->at<double>(c) = se;
+        }
 }
 
 class PointSamplingPropagatorImpl CV_FINAL : public PointSamplingPropagator
@@ -106,45 +156,63 @@ public:
         u.pointSkewness = predictedPointSkewness(pts.mean, pts.nominalPoints, S);
         u.nonGaussianPoints = u.pointSkewness > params_.maxPointSkewness;
 
-        // 2. Samples of the Gaussian through g only. Block b's stream is seeded from a master stream (seed), so
-        // sample s depends on (seed, s) only, whatever the threads.
+        // 2. Samples of the Gaussian through g only: y = mean + W z, z from R randomly shifted copies of the first
+        // K / R Sobol points (randomized quasi-Monte Carlo), the principal axes by decreasing variance (the
+        // leading coordinates of a Sobol sequence are its best distributed ones). Replicate r's shifts come
+        // from a stream seeded with (seed, r), so every sample depends on (seed, its index) only, whatever
+        // the threads.
         const int K = params_.numSamples, q = g.dims();
-        const int blocks = (K + kBlockSize - 1) / kBlockSize;
-        std::vector<uint64> blockSeeds(blocks);
+        if (n > (int)boost::random::default_sobol_table::max_dimension)
+            CV_Error(Error::StsOutOfRange, format("point sampling: at most %d coordinates of points (%d points), got %d",
+                                                  (int)boost::random::default_sobol_table::max_dimension,
+                                                  (int)boost::random::default_sobol_table::max_dimension / 3, n));
+        const int R = K >= 2 * kReplicates ? kReplicates : 1;
+        std::vector<int> start(R + 1, 0);
+        for (int r = 0; r < R; ++r)
+            start[r + 1] = start[r] + K / R + (r < K % R ? 1 : 0);
+        std::vector<uint64> shifts((size_t)R * n);
         RNG master((uint64)(unsigned)params_.seed + 1);
-        for (uint64& s : blockSeeds)
+        for (uint64& s : shifts)
         {
-            // In sequence (the operands of | are unsequenced): the high word first, as g++ and clang did.
+            // In sequence (the operands of | are unsequenced): the high word first.
             const uint64 hi = (unsigned)master.next();
             s = (hi << 32) | (unsigned)master.next();
-            if (s == 0)
-                s = 1;  // cv::RNG treats 0 as "the default state"
         }
+        const Eigen::MatrixXd Wd = W.rowwise().reverse();  // column 0: the largest eigenvalue
+        const SobolLattice lattice(n);
         const Eigen::Map<const Eigen::VectorXd> mean(pts.mean.ptr<double>(), n);
         Mat Y(K, q, CV_64F);
         std::vector<uchar> ok(K, 0);
-        parallel_for_(Range(0, blocks), [&](const Range& r) {
-            Eigen::VectorXd z(n), y(n);
-            for (int b = r.start; b < r.end; ++b)
+        parallel_for_(Range(0, R), [&](const Range& range) {
+            Eigen::MatrixXd Z, X;
+            for (int r = range.start; r < range.end; ++r)
             {
-                RNG rng(blockSeeds[b]);
-                for (int s = b * kBlockSize; s < std::min(K, (b + 1) * kBlockSize); ++s)
-                {
-                    for (int i = 0; i < n; ++i)
-                        z(i) = rng.gaussian(1.0);
-                    y.noalias() = mean + W * z;
-                    ok[s] = g.value(y.data(), Y.ptr<double>(s)) == STATUS_OK;
-                }
+                shiftedSobolNormals(lattice, n, &shifts[(size_t)r * n], start[r + 1] - start[r], Z);
+                X.noalias() = Wd * Z;
+                X.colwise() += mean;
+                for (int k = 0; k < X.cols(); ++k)
+                    ok[start[r] + k] = g.value(X.col(k).data(), Y.ptr<double>(start[r] + k)) == STATUS_OK;
             }
         });
+        // The standard errors of the mean, sigma and the bounds: the scatter of the R replicates' own figures
+        // (the i.i.d. formulas would overstate them several times over for these points).
+        const double P = options.probability > 0 ? options.probability : params_.probability;
+        std::vector<Mat> figures;
+        if (R > 1)
+            for (int r = 0; r < R; ++r)
+            {
+                const std::vector<uchar> okr(ok.begin() + start[r], ok.begin() + start[r + 1]);
+                figures.push_back(detail::monteCarloFigures(Y.rowRange(start[r], start[r + 1]), okr, P));
+            }
         // 3. Their statistics, as for Monte Carlo samples, without the Kolmogorov-Smirnov test of the Mahalanobis
         // distances: the samples are Gaussian by construction when g is the identity, and a measurement has no
         // use for it (it was half the time of a call: a chi2 CDF in long double per sample).
-        const double P = options.probability > 0 ? options.probability : params_.probability;
         std::vector<Mat> samples(1, Y);
         Y.release();
         u.status = detail::summarizeMonteCarlo(samples, ok, P, params_.keepSamples || options.keepSamples, u.mean,
                                                u.covariance, u.monteCarlo, false);
+        if (u.status == STATUS_OK && R > 1)
+            replicateStandardErrors(figures, u.monteCarlo);
         return u;
     }
 

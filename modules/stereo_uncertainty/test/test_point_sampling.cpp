@@ -4,6 +4,9 @@
 // PointSamplingPropagator (the points' joint Gaussian sampled through the measurement) against Monte Carlo on
 // both built-in systems, its determinism, its point non-Gaussianity check, and the UT's negative variance.
 #include "test_precomp.hpp"
+#include "monte_carlo_statistics.hpp"
+
+#include <boost/math/distributions/normal.hpp>
 
 namespace opencv_test {
 namespace {
@@ -294,6 +297,23 @@ TEST(StereoUncertainty_PointSampling, negativeUnscentedVarianceIsAStatusNotAClam
     EXPECT_EQ(STATUS_OK, measure(UnscentedPropagator::create(), c).status);
 }
 
+TEST(StereoUncertainty_PointSampling, normalQuantileIsBoostsToRounding)
+{
+    // AS 241 (the sampler's Phi^-1) against boost::math::quantile over its three branches: |p - 0.5| <= 0.425,
+    // the tails down to exp(-25), and beyond, to the smallest u the sampler makes (2^-54).
+    const boost::math::normal_distribution<double> normal;
+    std::vector<double> ps = {0x1p-54, 1e-15, 1e-12, 1.3e-11, 1.5e-11, 1e-6, 0.02, 0.074, 0.076, 0.3, 0.5, 0.7, 0.924,
+                              0.926, 0.99, 1 - 1e-9, 1 - 0x1p-53};
+    for (int i = 1; i < 1000; ++i)
+        ps.push_back(i / 1000.0);
+    for (double p : ps)
+    {
+        const double z = boost::math::quantile(normal, p), y = cv::stereo_uncertainty::detail::standardNormalQuantile(p);
+        EXPECT_NEAR(z, y, 1e-14 * std::max(1.0, std::abs(z))) << "p = " << p;
+    }
+    EXPECT_EQ(0.0, cv::stereo_uncertainty::detail::standardNormalQuantile(0.5));
+}
+
 TEST(StereoUncertainty_PointSampling, badParametersNameTheField)
 {
     PointSamplingPropagator::Params p;
@@ -326,7 +346,7 @@ TEST(StereoUncertainty_PointSampling, badParametersNameTheField)
     }
     const Ptr<PointSamplingPropagator> ps = PointSamplingPropagator::create();
     EXPECT_EQ(METHOD_UNSCENTED, ps->getPointPropagator()->method());
-    EXPECT_EQ(20000, ps->getParams().numSamples);
+    EXPECT_EQ(4096, ps->getParams().numSamples);
     EXPECT_EQ(METHOD_POINT_SAMPLING, createErrorPropagator(METHOD_POINT_SAMPLING)->method());
 }
 

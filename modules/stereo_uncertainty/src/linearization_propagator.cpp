@@ -364,54 +364,8 @@ Mat sandwich(const Mat& A, const Mat& S)
     return C;
 }
 
-//! The n values of a 1-channel CV_64F continuous row or column vector, all finite, into out; false otherwise.
-bool readFiniteVector(const Mat& m, int n, double* out)
-{
-    if (m.type() != CV_64FC1 || m.dims != 2 || (m.rows != 1 && m.cols != 1) || (int)m.total() != n ||
-        !m.isContinuous())
-        return false;
-    const double* v = m.ptr<double>();
-    for (int i = 0; i < n; ++i)
-        if (!std::isfinite(out[i] = v[i]))
-            return false;
-    return true;
-}
-
-//! The same for an InputArray (a Mat is read in place, without a header copy).
-bool readFiniteVector(InputArray a, int n, double* out)
-{
-    if (a.kind() == _InputArray::MAT)
-        return readFiniteVector(*static_cast<const Mat*>(a.getObj()), n, out);
-    return readFiniteVector(a.getMat(), n, out);
-}
-
-/** Whether errors.imagePointCov `given` is empty or, in one of its per-point forms (InputErrors::imagePointCov),
-expands to exactly the triangulator's Sigma_p `cov` (2N x 2N, checked by Triangulator::create()): it is then
-valid, and the general path's stacked Sigma_p has the same values. */
-bool isTriangulatorCov(const Mat& given, const Mat& cov)
-{
-    if (given.empty())
-        return true;
-    const int n = cov.rows;
-    if (given.type() != CV_64FC1 || given.dims != 2)
-        return false;
-    const bool scalar = given.rows == 1 && given.cols == 1, blocks = given.rows == n && given.cols == 2 && n != 2;
-    if (!scalar && !blocks && !(given.rows == n && given.cols == n))
-        return false;
-    const double v = given.ptr<double>()[0];
-    for (int i = 0; i < n; ++i)
-    {
-        const double* c = cov.ptr<double>(i);
-        const double* g = given.ptr<double>(scalar ? 0 : i);
-        for (int j = 0; j < n; ++j)
-        {
-            const double gij = scalar ? (i == j ? v : 0.) : blocks ? (i / 2 == j / 2 ? g[j % 2] : 0.) : g[j];
-            if (!(gij == c[j]))
-                return false;
-        }
-    }
-    return true;
-}
+using detail::isTriangulatorCov;  // in point_set_problem.cpp, shared with the UT's direct path
+using detail::readFiniteVector;
 
 // ---- linearization ------------------------------------------------------------------------------------
 

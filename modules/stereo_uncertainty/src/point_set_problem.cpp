@@ -189,6 +189,52 @@ int PointSetProblem::evaluate(const double* p, const double* kActive, double* y,
     return STATUS_OK;
 }
 
+// ---- the direct single-point paths ------------------------------------------------------------------
+
+bool readFiniteVector(const Mat& m, int n, double* out)
+{
+    if (m.type() != CV_64FC1 || m.dims != 2 || (m.rows != 1 && m.cols != 1) || (int)m.total() != n ||
+        !m.isContinuous())
+        return false;
+    const double* v = m.ptr<double>();
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(out[i] = v[i]))
+            return false;
+    return true;
+}
+
+bool readFiniteVector(InputArray a, int n, double* out)
+{
+    if (a.kind() == _InputArray::MAT)
+        return readFiniteVector(*static_cast<const Mat*>(a.getObj()), n, out);
+    return readFiniteVector(a.getMat(), n, out);
+}
+
+bool isTriangulatorCov(const Mat& given, const Mat& cov)
+{
+    if (given.empty())
+        return true;
+    const int n = cov.rows;
+    if (given.type() != CV_64FC1 || given.dims != 2)
+        return false;
+    const bool scalar = given.rows == 1 && given.cols == 1, blocks = given.rows == n && given.cols == 2 && n != 2;
+    if (!scalar && !blocks && !(given.rows == n && given.cols == n))
+        return false;
+    const double v = given.ptr<double>()[0];
+    for (int i = 0; i < n; ++i)
+    {
+        const double* c = cov.ptr<double>(i);
+        const double* g = given.ptr<double>(scalar ? 0 : i);
+        for (int j = 0; j < n; ++j)
+        {
+            const double gij = scalar ? (i == j ? v : 0.) : blocks ? (i / 2 == j / 2 ? g[j % 2] : 0.) : g[j];
+            if (!(gij == c[j]))
+                return false;
+        }
+    }
+    return true;
+}
+
 void checkPropagationOptions(const PropagationOptions& options)
 {
     const double P = options.probability;

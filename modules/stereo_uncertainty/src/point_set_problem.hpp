@@ -151,6 +151,18 @@ public:
 
 //! The propagator's direct path, or null (propagators of other classes).
 const SinglePointPropagation* singlePointPropagation(const ErrorPropagator& propagator);
+//! The same for the UnscentedPropagator (unscented_propagator.cpp).
+const SinglePointPropagation* unscentedSinglePointPropagation(const ErrorPropagator& propagator);
+
+//! The n values of a 1-channel CV_64F continuous row or column vector, all finite, into out; false otherwise.
+bool readFiniteVector(const Mat& m, int n, double* out);
+//! The same for an InputArray (a Mat is read in place, without a header copy).
+bool readFiniteVector(InputArray a, int n, double* out);
+
+/** Whether errors.imagePointCov `given` is empty or, in one of its per-point forms (InputErrors::imagePointCov),
+expands to exactly the triangulator's Sigma_p `cov` (2N x 2N, checked by Triangulator::create()): it is then
+valid, and the general path's stacked Sigma_p has the same values (the direct paths' condition). */
+bool isTriangulatorCov(const Mat& given, const Mat& cov);
 
 //! Throws StsOutOfRange naming options.probability unless it is 0 (the propagator's own) or in (0, 1).
 void checkPropagationOptions(const PropagationOptions& options);

@@ -101,6 +101,8 @@ PointUncertainty ErrorPropagator::propagatePoint(const Ptr<Triangulator>& triang
         CV_Error(Error::StsNullPtr, "triangulator must not be null");
     PointUncertainty u;  // the one result object (returned in place: its eight Mats are not moved)
     const detail::SinglePointPropagation* direct = detail::singlePointPropagation(*this);
+    if (!direct)
+        direct = detail::unscentedSinglePointPropagation(*this);
     if (direct && direct->propagateSinglePoint(triangulator, imagePoints, errors, truePoint, u))
         return u;
     const Mat p = detail::toColumnVector(imagePoints, "imagePoints");
@@ -138,7 +140,8 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
         for (int i = r.start; i < r.end; ++i)
         {
             // A row with a non-finite entry gets its status (propagatePoints() would throw for the whole batch).
-            PointSetUncertainty u;
+            // propagatePoint(): the propagators' direct paths where they apply, else propagatePoints() of the row.
+            PointUncertainty u;
             u.status = checkRange(P.row(i)) ? STATUS_OK : STATUS_INVALID_INPUT;
             if (u.status == STATUS_OK)
             {
@@ -150,15 +153,15 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
                     rowPropagator = MonteCarloPropagator::create(params);
                 }
                 const ErrorPropagator& propagator = rowPropagator ? *rowPropagator : *this;
-                u = propagator.propagatePoints(triangulator, P.row(i), errors);
+                u = propagator.propagatePoint(triangulator, P.row(i), errors);
             }
             const bool ok = u.status == STATUS_OK;
             for (int a = 0; a < 3; ++a)
             {
-                Mn.at<double>(i, a) = ok ? u.mean.at<double>(0, a) : nan;
-                if (!B.empty()) B.at<double>(i, a) = ok ? u.bias.at<double>(0, a) : nan;
+                Mn.at<double>(i, a) = ok ? u.mean[a] : nan;
+                if (!B.empty()) B.at<double>(i, a) = ok ? u.bias[a] : nan;
                 for (int b = 0; b < 3; ++b)
-                    C.at<double>(i, 3 * a + b) = ok ? u.covariance.at<double>(a, b) : nan;
+                    C.at<double>(i, 3 * a + b) = ok ? u.covariance(a, b) : nan;
             }
             if (!S.empty()) S.at<int>(i) = u.status;
         }

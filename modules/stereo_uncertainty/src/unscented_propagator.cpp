@@ -23,22 +23,79 @@ void checkUnscentedParams(const UnscentedPropagator::Params& p)
         CV_Error(Error::StsOutOfRange, format("params.kappa must be finite, got %g", p.kappa));
 }
 
-//! lambda and the weights of eq. (12) for dimension m; throws when m + lambda <= 0.
-void unscentedWeights(const UnscentedPropagator::Params& p, int m, double& lambda, std::vector<double>& wm,
-                      std::vector<double>& wc)
+//! lambda and the weights of eq. (12) for dimension m: the centre's, and the one of every other sigma point.
+struct UnscentedWeights
 {
-    lambda = p.alpha * p.alpha * (m + p.kappa) - m;
-    if (!(m + lambda > 0))
+    double lambda, mean0, cov0, other;
+    double mean(int l) const { return l == 0 ? mean0 : other; }
+    double cov(int l) const { return l == 0 ? cov0 : other; }
+};
+
+//! The weights for dimension m; throws when m + lambda <= 0.
+UnscentedWeights unscentedWeights(const UnscentedPropagator::Params& p, int m)
+{
+    UnscentedWeights w;
+    w.lambda = p.alpha * p.alpha * (m + p.kappa) - m;
+    if (!(m + w.lambda > 0))
         CV_Error(Error::StsOutOfRange,
                  format("m + lambda = alpha^2 (m + kappa) must be positive, got %g (m = %d, alpha = %g, kappa = %g)",
-                        m + lambda, m, p.alpha, p.kappa));
-    wm.assign(2 * m + 1, 1.0 / (2 * (m + lambda)));
-    wc = wm;
-    wm[0] = lambda / (m + lambda);
-    wc[0] = wm[0] + (1 - p.alpha * p.alpha + p.beta);
+                        m + w.lambda, m, p.alpha, p.kappa));
+    w.other = 1.0 / (2 * (m + w.lambda));
+    w.mean0 = w.lambda / (m + w.lambda);
+    w.cov0 = w.mean0 + (1 - p.alpha * p.alpha + p.beta);
+    return w;
 }
 
-class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator
+/** Sigma point l of the random vector (p, kActive), m = mp + mk: the mean, +- scale times column j of the square
+root (j < mp: of Sigma_p, Lp; else of the active Sigma_k, Lk), into p and kActive. */
+void sigmaPoint(int l, double scale, const double* meanP, const Mat& Lp, const double* meanK, const Mat& Lk, double* p,
+                double* kActive)
+{
+    const int mp = Lp.rows, mk = Lk.rows, m = mp + mk;
+    std::copy(meanP, meanP + mp, p);
+    std::copy(meanK, meanK + mk, kActive);
+    if (l == 0)
+        return;
+    const int j = (l - 1) % m;
+    const double sign = l <= m ? 1.0 : -1.0;
+    if (j < mp)
+        for (int a = 0; a < mp; ++a)
+            p[a] += sign * scale * Lp.at<double>(a, j);
+    else
+        for (int a = 0; a < mk; ++a)
+            kActive[a] += sign * scale * Lk.at<double>(a, j - mp);
+}
+
+/** Eq. (13)-(14): the weighted mean (q) and covariance (q x q, row-major) of the L mapped sigma points G (L x q,
+row-major), in sigma-point order. A negative centre weight (lambda < 0, e.g. kappa < 0 with alpha = 1) can make
+a variance negative: that is a status of its own (STATUS_NEGATIVE_VARIANCE), not a variance to clamp to 0 (a
+silent sigma of 0). */
+int weightedMoments(const double* G, int L, int q, const UnscentedWeights& w, double* mean, double* cov)
+{
+    std::fill(mean, mean + q, 0.0);
+    std::fill(cov, cov + q * q, 0.0);
+    for (int l = 0; l < L; ++l)
+        for (int a = 0; a < q; ++a)
+            mean[a] += w.mean(l) * G[l * q + a];
+    AutoBuffer<double, 48> d(q);
+    for (int l = 0; l < L; ++l)
+    {
+        for (int a = 0; a < q; ++a)
+            d[a] = G[l * q + a] - mean[a];
+        for (int a = 0; a < q; ++a)
+            for (int b = 0; b <= a; ++b)
+                cov[a * q + b] += w.cov(l) * (d[a] * d[b]);
+    }
+    for (int a = 0; a < q; ++a)
+        for (int b = 0; b < a; ++b)
+            cov[b * q + a] = cov[a * q + b];
+    for (int i = 0; i < q; ++i)
+        if (cov[i * q + i] < 0)
+            return STATUS_NEGATIVE_VARIANCE;
+    return STATUS_OK;
+}
+
+class UnscentedPropagatorImpl CV_FINAL : public UnscentedPropagator, public detail::SinglePointPropagation
 {
 public:
     explicit UnscentedPropagatorImpl(const Params& p) : params_(p) {}
@@ -54,10 +111,8 @@ public:
         if (m < 1)
             CV_Error(Error::StsBadSize, "mean must have at least one component");
         const Mat S = detail::checkCovariance(cov, m, "cov", false);
-        double lambda;
-        std::vector<double> wm, wc;
-        unscentedWeights(params_, m, lambda, wm, wc);
-        const Mat L = detail::squareRoot(S) * std::sqrt(m + lambda);
+        const UnscentedWeights w = unscentedWeights(params_, m);
+        const Mat L = detail::squareRoot(S) * std::sqrt(m + w.lambda);
         points.create(2 * m + 1, m, CV_64F);
         Mat X = points.getMat();
         for (int l = 0; l < 2 * m + 1; ++l)
@@ -67,8 +122,63 @@ public:
             X.row(1 + j) += L.col(j).t();
             X.row(1 + m + j) -= L.col(j).t();
         }
+        std::vector<double> wm(2 * m + 1), wc(2 * m + 1);
+        for (int l = 0; l < 2 * m + 1; ++l)
+        {
+            wm[l] = w.mean(l);
+            wc[l] = w.cov(l);
+        }
         Mat(wm).copyTo(weightsMean);
         Mat(wc).copyTo(weightsCov);
+    }
+
+    /** One point without calibration error and with the triangulator's own Sigma_p (the usual call): the sigma
+    points, their triangulations and the sums of estimate() in the same order and arithmetic (sigmaPoint(),
+    weightedMoments()), so the same result bit for bit, without the PointSetProblem's Mats, on one thread (nine
+    solves of a few microseconds: less than handing them to a second thread). */
+    bool propagateSinglePoint(const Ptr<Triangulator>& triangulator, InputArray imagePoints, const InputErrors& errors,
+                              InputArray truePoint, PointUncertainty& u) const CV_OVERRIDE
+    {
+        const detail::TriangulatorInternals t = detail::triangulatorInternals(*triangulator);
+        if (!t.imagePointCov || !errors.paramCov.empty() || !errors.paramBias.empty() ||
+            !detail::isTriangulatorCov(errors.imagePointCov, *t.imagePointCov))
+            return false;
+        const int m = t.imagePointCov->rows, L = 2 * m + 1;  // the 2N image coordinates are the random vector
+        AutoBuffer<double, 4 * 16 + 3 * 33> buf(4 * m + 3 * L);
+        double *pBar = buf.data(), *bias = pBar + m, *mean = bias + m, *p = mean + m, *G = p + m;
+        Vec3d reference;
+        if (!detail::readFiniteVector(imagePoints, m, pBar) ||
+            (!truePoint.empty() && !detail::readFiniteVector(truePoint, 3, reference.val)))
+            return false;
+        if (errors.imagePointBias.empty())
+            std::fill(bias, bias + m, 0.0);
+        else if (!detail::readFiniteVector(errors.imagePointBias, m, bias))
+            return false;
+        for (int a = 0; a < m; ++a)
+            mean[a] = pBar[a] + bias[a];  // as the general path's p-bar + E[p - p-bar]
+        u.method = METHOD_UNSCENTED;
+        Vec3d nominal;
+        if ((u.status = triangulator->triangulatePoint(pBar, nominal)) != STATUS_OK)
+            return true;
+        const UnscentedWeights w = unscentedWeights(params_, m);
+        const double scale = std::sqrt(m + w.lambda);
+        const Mat none(0, 0, CV_64F);
+        for (int l = 0; l < L; ++l)
+        {
+            sigmaPoint(l, scale, mean, *t.sqrtImagePointCov, 0, none, p, 0);
+            Vec3d x;
+            if ((u.status = triangulator->triangulatePoint(p, x)) != STATUS_OK)
+                return true;
+            std::copy(x.val, x.val + 3, G + 3 * l);
+        }
+        Vec3d mu;
+        Matx33d cov;
+        if ((u.status = weightedMoments(G, L, 3, w, mu.val, cov.val)) != STATUS_OK)
+            return true;
+        u.mean = mu;
+        u.covariance = cov;
+        u.bias = mu - (truePoint.empty() ? nominal : reference);
+        return true;
     }
 
     FunctionUncertainty propagateFunction(const Ptr<Triangulator>& triangulator, InputArray imagePoints,
@@ -89,10 +199,8 @@ private:
         const Mat& Lp = prob.sqrtCovP();
         const Mat& Lk = prob.sqrtCovKActive();
         const int mp = Lp.rows, mk = Lk.rows, m = mp + mk;
-        double lambda;
-        std::vector<double> wm, wc;
-        unscentedWeights(params_, m, lambda, wm, wc);
-        const double scale = std::sqrt(m + lambda);
+        const UnscentedWeights w = unscentedWeights(params_, m);
+        const double scale = std::sqrt(m + w.lambda);
         const int L = 2 * m + 1, q = g.dims();
         Mat G(L, q, CV_64F);
         std::vector<int> st(L, STATUS_OK);
@@ -105,20 +213,8 @@ private:
             AutoBuffer<double, 64> p(mp), kActive(mk);
             for (int l = r.start; l < r.end; ++l)
             {
-                // Sigma point l: the mean, +- scale times column j of the square root (j < mp: of Sigma_p).
-                std::copy(prob.meanP().ptr<double>(), prob.meanP().ptr<double>() + mp, p.data());
-                std::copy(prob.meanKActive().ptr<double>(), prob.meanKActive().ptr<double>() + mk, kActive.data());
-                if (l > 0)
-                {
-                    const int j = (l - 1) % m;
-                    const double sign = l <= m ? 1.0 : -1.0;
-                    if (j < mp)
-                        for (int a = 0; a < mp; ++a)
-                            p[a] += sign * scale * Lp.at<double>(a, j);
-                    else
-                        for (int a = 0; a < mk; ++a)
-                            kActive[a] += sign * scale * Lk.at<double>(a, j - mp);
-                }
+                sigmaPoint(l, scale, prob.meanP().ptr<double>(), Lp, prob.meanKActive().ptr<double>(), Lk, p.data(),
+                           kActive.data());
                 st[l] = prob.evaluate(p.data(), kActive.data(), y.data(), calibration);
                 if (st[l] == STATUS_OK)
                     st[l] = g.value(y.data(), G.ptr<double>(l));
@@ -130,36 +226,23 @@ private:
                 e.status = st[l];
                 return;
             }
-        // Eq. (13)-(14): the weighted mean and covariance of the mapped sigma points.
-        e.mean = Mat::zeros(q, 1, CV_64F);
-        e.covariance = Mat::zeros(q, q, CV_64F);
-        double* mean = e.mean.ptr<double>();
-        for (int l = 0; l < L; ++l)
-            for (int a = 0; a < q; ++a)
-                mean[a] += wm[l] * G.at<double>(l, a);
-        AutoBuffer<double, 48> d(q);
-        for (int l = 0; l < L; ++l)
-        {
-            for (int a = 0; a < q; ++a)
-                d[a] = G.at<double>(l, a) - mean[a];
-            for (int a = 0; a < q; ++a)
-                for (int b = 0; b <= a; ++b)
-                    e.covariance.at<double>(a, b) += wc[l] * (d[a] * d[b]);
-        }
-        for (int a = 0; a < q; ++a)
-            for (int b = 0; b < a; ++b)
-                e.covariance.at<double>(b, a) = e.covariance.at<double>(a, b);
-        // A negative centre weight (lambda < 0, e.g. kappa < 0 with alpha = 1) can make a variance negative: that
-        // is a status of its own, not a variance to clamp to 0 (a silent sigma of 0).
-        for (int i = 0; i < q; ++i)
-            if (e.covariance.at<double>(i, i) < 0)
-                e.status = STATUS_NEGATIVE_VARIANCE;
+        e.mean.create(q, 1, CV_64F);
+        e.covariance.create(q, q, CV_64F);
+        e.status = weightedMoments(G.ptr<double>(), L, q, w, e.mean.ptr<double>(), e.covariance.ptr<double>());
     }
 
     Params params_;
 };
 
 }  // namespace
+
+const detail::SinglePointPropagation* detail::unscentedSinglePointPropagation(const ErrorPropagator& propagator)
+{
+    // The class is final: comparing the type is the dynamic_cast for less (as singlePointPropagation()).
+    if (typeid(propagator) == typeid(UnscentedPropagatorImpl))
+        return &static_cast<const UnscentedPropagatorImpl&>(propagator);
+    return 0;
+}
 
 Ptr<UnscentedPropagator> UnscentedPropagator::create(const UnscentedPropagator::Params& params)
 {

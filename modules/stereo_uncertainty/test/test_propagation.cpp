@@ -1140,6 +1140,87 @@ TEST(StereoUncertainty_LinearizationPropagator, directSinglePointPathEqualsTheGe
 
 // ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----
 
+TEST(StereoUncertainty_UnscentedPropagator, directSinglePointPathEqualsTheGeneralPathBitForBit)
+{
+    // propagatePoint() of one point without calibration error and with the triangulator's own Sigma_p takes a
+    // direct path (no PointSetProblem); it must give what propagatePoints() gives, bit for bit, as must each row
+    // of propagateBatch(): the paper rig with both costs and each form of Sigma_p, the endoscope (ray tracing),
+    // an image bias and a true point on some points, two sets of UT parameters; and the statuses of failed points.
+    const Mat covFull = (Mat_<double>(4, 4) << 1.0, 0.2, 0.05, 0, 0.2, 0.8, 0, 0.1, 0.05, 0, 1.2, -0.3, 0, 0.1, -0.3, 0.9);
+    const Mat covBlocks = (Mat_<double>(4, 2) << 1.0, 0.2, 0.2, 0.8, 1.2, -0.3, -0.3, 0.9);
+    UnscentedPropagator::Params wide;
+    wide.alpha = 1;
+    wide.kappa = 0.5;
+    RNG rng(7);
+    int compared = 0;
+    for (const char* name : {"paper-rig", "paper-endoscope"})
+        for (int setting = 0; setting < 6; ++setting)
+        {
+            const bool rig = std::string(name) == "paper-rig";
+            if (!rig && setting > 1)
+                break;
+            const Ptr<ImageFormationModel> model = builtinModel(name);
+            Triangulator::Params params;
+            params.cost = rig && setting % 2 ? COST_RAY_DISTANCE : COST_DEFAULT;
+            const int form = rig ? setting / 2 : setting;
+            const double sp = rig ? 1.5 : 0.3;
+            const Mat triCov = form == 0 ? Mat(1, 1, CV_64F, Scalar(sp * sp)) : form == 1 ? covBlocks * (sp * sp) : covFull * (sp * sp);
+            const Ptr<Triangulator> tri = Triangulator::create(model, triCov, params);
+            const Ptr<ErrorPropagator> ut = UnscentedPropagator::create(setting % 3 == 2 ? wide : UnscentedPropagator::Params());
+            Mat P(12, 4, CV_64F), truths(12, 3, CV_64F);
+            for (int i = 0; i < P.rows; ++i)
+            {
+                const Vec3d X = rig ? Vec3d(rng.uniform(-300., 500.), rng.uniform(-400., 400.), rng.uniform(1000., 3000.))
+                                    : Vec3d(rng.uniform(-2., 2.), rng.uniform(-2., 2.), rng.uniform(20., 40.));
+                imagePointsOf(*model, X).reshape(1, 1).copyTo(P.row(i));
+                for (int c = 0; c < 4; ++c)
+                    P.at<double>(i, c) += rng.gaussian(sp);
+                Mat(X).reshape(1, 1).copyTo(truths.row(i));
+            }
+            for (int i = 0; i < P.rows; ++i)
+            {
+                InputErrors errors;
+                if (i % 2)
+                    errors.imagePointCov = triCov;
+                if (i % 3 == 0)
+                    errors.imagePointBias = (Mat_<double>(1, 4) << 0.3, -0.2, 0.1, 0.25) * sp;
+                const Mat truth = i % 4 == 0 ? truths.row(i) : Mat();
+                const PointUncertainty a = ut->propagatePoint(tri, P.row(i), errors, truth);
+                const PointSetUncertainty b = ut->propagatePoints(tri, P.row(i), errors, truth);
+                ASSERT_EQ(b.status, a.status) << name << " " << setting << " " << i;
+                ASSERT_EQ(STATUS_OK, a.status) << name << " " << setting << " " << i;
+                const PointUncertainty bp = b.point(0);
+                EXPECT_EQ(0.0, cv::norm(bp.mean - a.mean, NORM_INF));
+                EXPECT_EQ(0.0, cv::norm(bp.bias - a.bias, NORM_INF));
+                EXPECT_EQ(0.0, maxAbs(Mat(bp.covariance) - Mat(a.covariance)));
+                ++compared;
+            }
+            InputErrors errors;
+            errors.imagePointCov = triCov;
+            Mat means, covs;
+            ut->propagateBatch(tri, P, errors, means, covs);
+            for (int i = 0; i < P.rows; ++i)
+            {
+                const PointSetUncertainty b = ut->propagatePoints(tri, P.row(i), errors);
+                EXPECT_EQ(0.0, maxAbs(means.row(i) - b.mean));
+                EXPECT_EQ(0.0, maxAbs(covs.row(i) - b.covariance.reshape(1, 1)));
+            }
+        }
+    EXPECT_EQ(12 * 8, compared);
+    // Rays that meet behind the cameras (one disparity sign of the two): the same status on both paths.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
+    int failed = 0;
+    for (const Mat& q : {Mat((Mat_<double>(1, 4) << 1500, 600, 100, 600)), Mat((Mat_<double>(1, 4) << 100, 600, 1500, 600))})
+    {
+        const PointUncertainty a = ut->propagatePoint(tri, q, InputErrors());
+        EXPECT_EQ(ut->propagatePoints(tri, q, InputErrors()).status, a.status);
+        failed += a.status != STATUS_OK;
+    }
+    EXPECT_EQ(1, failed);
+}
+
 TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

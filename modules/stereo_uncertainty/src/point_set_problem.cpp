@@ -46,6 +46,49 @@ static Mat imagePointCovOf(const Triangulator& tri, const InputErrors& errors)
     return errors.imagePointCov.empty() ? tri.getImagePointCov() : errors.imagePointCov;
 }
 
+/** errors.paramCov checked (checkCovariance()) and the square root of its active block, for the last Sigma_k
+seen by this thread: the propagators see the same Sigma_k call after call and batch row after batch row, and
+checking a 24 x 24 Sigma_k and taking its square root was ~10^5 instructions of a UT call with calibration error
+(an eighth of it). A hit is the same matrix bit for bit (type, size, every byte of every value), so it gets
+the results computed from it. The Mats handed out are never written (the problem only reads them). */
+struct ParamCovCache
+{
+    Mat given;       //!< a copy of the errors.paramCov the entry is of
+    Mat checked;     //!< checkCovariance() of it
+    Mat sqrtActive;  //!< squareRoot() of its active block; empty until the first problem with it asks
+};
+
+static ParamCovCache& paramCovCache()
+{
+    static thread_local ParamCovCache cache;
+    return cache;
+}
+
+static bool sameBits(const Mat& a, const Mat& b)
+{
+    if (a.type() != b.type() || a.dims != 2 || b.dims != 2 || a.size() != b.size())
+        return false;
+    const size_t rowBytes = a.cols * a.elemSize();
+    for (int i = 0; i < a.rows; ++i)
+        if (std::memcmp(a.ptr(i), b.ptr(i), rowBytes) != 0)
+            return false;
+    return true;
+}
+
+//! checkCovariance(paramCov, np, "errors.paramCov", false), through the thread's ParamCovCache.
+static Mat checkedParamCov(const Mat& paramCov, int np)
+{
+    ParamCovCache& cache = paramCovCache();
+    if (!sameBits(cache.given, paramCov))
+    {
+        const Mat checked = checkCovariance(paramCov, np, "errors.paramCov", false);  // throws before the entry changes
+        cache.given = paramCov.clone();
+        cache.checked = checked;
+        cache.sqrtActive.release();
+    }
+    return cache.checked;
+}
+
 void PointSetProblem::validate(const Triangulator& tri, int numPoints, const InputErrors& errors)
 {
     Mat covP, biasP, covK;
@@ -63,7 +106,7 @@ void PointSetProblem::validate(const Triangulator& tri, int numPoints, const Inp
     else
         covP = stackedImagePointCov(imagePointCovOf(tri, errors), N, numPoints);
     biasP = stackedImagePointBias(errors.imagePointBias, N, numPoints);
-    covK = errors.paramCov.empty() ? Mat() : checkCovariance(errors.paramCov, np, "errors.paramCov", false);
+    covK = errors.paramCov.empty() ? Mat() : checkedParamCov(errors.paramCov, np);
     if (!errors.paramBias.empty())
     {
         const Mat b = toColumnVector(errors.paramBias, "errors.paramBias");
@@ -113,15 +156,26 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
         if (covK_.at<double>(i, i) > 0)
             active_.push_back(i);
     const int mk = (int)active_.size();
-    Mat covKActive(mk, mk, CV_64F);
     meanKActive_.create(mk, 1, CV_64F);
     for (int a = 0; a < mk; ++a)
-    {
         meanKActive_.at<double>(a) = kMean_.at<double>(active_[a]);
-        for (int b = 0; b < mk; ++b)
-            covKActive.at<double>(a, b) = covK_.at<double>(active_[a], active_[b]);
+    // The square root of the active block: the thread's cached one when covK_ is the cache's checked matrix.
+    ParamCovCache& cache = paramCovCache();
+    const bool cached = mk > 0 && covK_.data == cache.checked.data;
+    if (cached && !cache.sqrtActive.empty())
+        sqrtCovK_ = cache.sqrtActive;
+    else if (mk > 0)
+    {
+        Mat covKActive(mk, mk, CV_64F);
+        for (int a = 0; a < mk; ++a)
+            for (int b = 0; b < mk; ++b)
+                covKActive.at<double>(a, b) = covK_.at<double>(active_[a], active_[b]);
+        sqrtCovK_ = squareRoot(covKActive);
+        if (cached)
+            cache.sqrtActive = sqrtCovK_;
     }
-    sqrtCovK_ = mk > 0 ? squareRoot(covKActive) : Mat(0, 0, CV_64F);
+    else
+        sqrtCovK_ = Mat(0, 0, CV_64F);
 
     cost_ = tri_->getCost();
     whiten_ = t.whiten ? *t.whiten : detail::whitener(tri_->getImagePointCov());

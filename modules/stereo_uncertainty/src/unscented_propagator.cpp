@@ -206,13 +206,16 @@ private:
         std::vector<int> st(L, STATUS_OK);
         // One run of consecutive sigma points per thread, each on one model copy updated in place (a stripe per
         // sigma point would copy the model, and re-derive it in full, for each); the result of a sigma point
-        // does not depend on the run it is in.
+        // does not depend on the run it is in. The runs take the pairs +-j one after the other: the model then
+        // moves one parameter from +j to -j instead of two (restoring one, moving the next), so fewer of its
+        // parts (a view's rotation, distortion, a prism channel) are derived again.
         parallel_for_(Range(0, L), [&](const Range& r) {
             detail::PointSetProblem::CalibrationSample calibration(prob);
             AutoBuffer<double, 48> y(3 * prob.numPoints());
             AutoBuffer<double, 64> p(mp), kActive(mk);
-            for (int l = r.start; l < r.end; ++l)
+            for (int i = r.start; i < r.end; ++i)
             {
+                const int l = i == 0 ? 0 : (i - 1) % 2 == 0 ? 1 + (i - 1) / 2 : 1 + m + (i - 1) / 2;
                 sigmaPoint(l, scale, prob.meanP().ptr<double>(), Lp, prob.meanKActive().ptr<double>(), Lk, p.data(),
                            kActive.data());
                 st[l] = prob.evaluate(p.data(), kActive.data(), y.data(), calibration);

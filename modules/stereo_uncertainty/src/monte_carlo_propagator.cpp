@@ -32,19 +32,70 @@ private:
 };
 
 /** out = mean + L x for a square n x n L (raw buffers: this runs once per Monte Carlo sample). L is the Cholesky
-factor in the usual case but may be full (the eigen fallback of squareRoot), so every column is used. */
-void affine(const double* mean, const Mat& L, const double* x, double* out)
+factor in the usual case (lower triangular; diagonal for independent coordinates) but may be full (the eigen
+fallback of squareRoot), so each row runs over the columns from its first to its last non-zero entry, which
+the constructor finds once: a term l_ij x_j with l_ij = 0 adds a zero, which leaves the sum as it is, so this
+is the full product's result (a 4 x 4 product was a third of the sampler's own work per sample). */
+class Affine
 {
-    const int n = L.rows;
-    for (int i = 0; i < n; ++i)
+public:
+    Affine(const double* mean, const Mat& L) : mean_(mean), L_(L), span_(2 * L.rows)
     {
-        const double* l = L.ptr<double>(i);
-        double acc = mean[i];
-        for (int j = 0; j < n; ++j)
-            acc += l[j] * x[j];
-        out[i] = acc;
+        for (int i = 0; i < L.rows; ++i)
+        {
+            const double* l = L.ptr<double>(i);
+            int lo = 0, hi = L.cols;
+            while (lo < hi && l[lo] == 0)
+                ++lo;
+            while (hi > lo && l[hi - 1] == 0)
+                --hi;
+            span_[2 * i] = lo;
+            span_[2 * i + 1] = hi;
+        }
     }
-}
+    void operator()(const double* x, double* out) const
+    {
+        for (int i = 0; i < L_.rows; ++i)
+        {
+            const double* l = L_.ptr<double>(i);
+            double acc = mean_[i];
+            for (int j = span_[2 * i]; j < span_[2 * i + 1]; ++j)
+                acc += l[j] * x[j];
+            out[i] = acc;
+        }
+    }
+
+private:
+    const double* mean_;
+    const Mat& L_;
+    AutoBuffer<int, 32> span_;
+};
+
+/** The standard normal draws of one block's cv::RNG, in order: RNG::fill(NORMAL, 0, 1) of a float buffer at a time
+gives the very values of successive RNG::gaussian(1.0) calls (both are OpenCV's float ziggurat on the same state,
+and the fill's scaling by 1 and shift by 0 is exact), without a library call per draw (a quarter of a draw's
+cost). Draws ahead of the block's last sample are never used: the generator is the block's own. */
+class NormalStream
+{
+public:
+    explicit NormalStream(uint64 state) : rng_(state) {}
+    double next()
+    {
+        if (pos_ == kChunk)
+        {
+            Mat chunk(1, kChunk, CV_32F, buf_);
+            rng_.fill(chunk, RNG::NORMAL, 0.0, 1.0);
+            pos_ = 0;
+        }
+        return buf_[pos_++];
+    }
+
+private:
+    static const int kChunk = 1024;
+    RNG rng_;
+    float buf_[kChunk];
+    int pos_ = kChunk;
+};
 
 //! SplitMix64: well-separated states for the per-block generators from (seed, block).
 uint64 mixSeed(uint64 seed, uint64 block)
@@ -76,6 +127,7 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
     const Mat& Lk = prob_.sqrtCovKActive();
     const int mp = Lp.rows, mk = Lk.rows;
     const double *meanP = prob_.meanP().ptr<double>(), *meanK = mk > 0 ? prob_.meanKActive().ptr<double>() : 0;
+    const Affine toP(meanP, Lp), toK(meanK, Lk);
     parallel_for_(Range(firstBlock, lastBlock + 1), [&](const Range& r) {
         // Per thread: the standard normal draws and the sample (p, k) in stack buffers, one model for drawn calibrations.
         AutoBuffer<double, 64> buf(2 * (mp + mk));
@@ -84,7 +136,7 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
         AutoBuffer<double, 48> y(d);
         for (int b = r.start; b < r.end; ++b)
         {
-            RNG rng(mixSeed(seed_, (uint64)b));
+            NormalStream rng(mixSeed(seed_, (uint64)b));
             for (int i = 0; i < blockSize_; ++i)
             {
                 const int s = b * blockSize_ + i;
@@ -92,14 +144,14 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
                     break;
                 // Always draw, so that sample s has the same value whatever range is requested.
                 for (int a = 0; a < mp; ++a)
-                    xp[a] = rng.gaussian(1.0);
+                    xp[a] = rng.next();
                 for (int a = 0; a < mk; ++a)
-                    xk[a] = rng.gaussian(1.0);
+                    xk[a] = rng.next();
                 if (s < first)
                     continue;
-                affine(meanP, Lp, xp, p);
+                toP(xp, p);
                 if (mk > 0)
-                    affine(meanK, Lk, xk, k);
+                    toK(xk, k);
                 ok[s - first] = prob_.evaluate(p, k, y.data(), calibration) == STATUS_OK &&
                                 g.value(y.data(), Y.ptr<double>(s - first)) == STATUS_OK;
             }

@@ -230,6 +230,55 @@ static void forEachRow(const std::vector<Mat>& blocks, F f)
             f(Y.ptr<double>(i));
 }
 
+/** The second pass over the samples: sum e e^T into C (d x d row-major, zeroed; its lower triangle summed, then
+mirrored: e_a e_b = e_b e_a, so the same sums as the full square) and sum e_a^4 into m4, e = y - mu, in sample
+order. D: d fixed at compile time (3, one point: the loops unrolled, e in registers), or 0 for any d. */
+template <int D>
+static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const double* mu, double* C, double* m4)
+{
+    const int d = D > 0 ? D : dRuntime;
+    AutoBuffer<double, 16> buf(d);
+    double* e = buf.data();
+    forEachRow(blocks, [&](const double* y) {
+        for (int c = 0; c < d; ++c)
+            e[c] = y[c] - mu[c];
+        for (int a = 0; a < d; ++a)
+        {
+            double* row = C + a * d;
+            for (int b = 0; b <= a; ++b)
+                row[b] += e[a] * e[b];
+            m4[a] += e[a] * e[a] * e[a] * e[a];
+        }
+    });
+    for (int a = 0; a < d; ++a)
+        for (int b = 0; b < a; ++b)
+            C[b * d + a] = C[a * d + b];
+}
+
+//! The squared Mahalanobis distances e^T Cinv e (Cinv d x d row-major) of the samples, in order, into d2 (D as above).
+template <int D>
+static void mahalanobisSquares(const std::vector<Mat>& blocks, int dRuntime, const double* mu, const double* Cinv,
+                               double* d2)
+{
+    const int d = D > 0 ? D : dRuntime;
+    AutoBuffer<double, 16> buf(d);
+    double* e = buf.data();
+    forEachRow(blocks, [&](const double* y) {
+        for (int c = 0; c < d; ++c)
+            e[c] = y[c] - mu[c];
+        double q = 0;
+        for (int a = 0; a < d; ++a)
+        {
+            const double* row = Cinv + a * d;
+            double t = 0;
+            for (int b = 0; b < d; ++b)
+                t += row[b] * e[b];
+            q += e[a] * t;
+        }
+        *d2++ = q;
+    });
+}
+
 int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
                         bool keepSamples, Mat& meanOut, Mat& covariance, MonteCarloStatistics& mc,
                         bool mahalanobisTest)
@@ -266,18 +315,10 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     for (int c = 0; c < d; ++c)
         mu[c] /= n;
     Mat C = Mat::zeros(d, d, CV_64F), m4 = Mat::zeros(1, d, CV_64F);
-    std::vector<double> e(d);
-    forEachRow(blocks, [&](const double* y) {
-        for (int c = 0; c < d; ++c)
-            e[c] = y[c] - mu[c];
-        for (int a = 0; a < d; ++a)
-        {
-            double* row = C.ptr<double>(a);
-            for (int b = 0; b < d; ++b)
-                row[b] += e[a] * e[b];
-            m4.at<double>(a) += e[a] * e[a] * e[a] * e[a];
-        }
-    });
+    if (d == 3)
+        centralSums<3>(blocks, d, mu, C.ptr<double>(), m4.ptr<double>());
+    else
+        centralSums<0>(blocks, d, mu, C.ptr<double>(), m4.ptr<double>());
     C /= (n - 1);
     m4 /= n;
     meanOut = mean.t();
@@ -296,9 +337,9 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        std::vector<double> v;
-        v.reserve(n);
-        forEachRow(blocks, [&](const double* y) { v.push_back(y[c]); });
+        std::vector<double> v(n);
+        double* out = v.data();
+        forEachRow(blocks, [&](const double* y) { *out++ = y[c]; });
         selectCentralQuantiles(v, probability);  // quantileSorted() and quantileStdErr() below read only those
         mc.lower.at<double>(c) = quantileSorted(v, qlo);
         mc.upper.at<double>(c) = quantileSorted(v, qhi);
@@ -310,21 +351,11 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
         Mat d2(n, 1, CV_64F);
-        int i = 0;
-        forEachRow(blocks, [&](const double* y) {
-            for (int c = 0; c < d; ++c)
-                e[c] = y[c] - mu[c];
-            double q = 0;
-            for (int a = 0; a < d; ++a)
-            {
-                const double* row = Cinv.ptr<double>(a);
-                double t = 0;
-                for (int b = 0; b < d; ++b)
-                    t += row[b] * e[b];
-                q += e[a] * t;
-            }
-            d2.at<double>(i++) = q;
-        });
+        CV_Assert(Cinv.isContinuous());
+        if (d == 3)
+            mahalanobisSquares<3>(blocks, d, mu, Cinv.ptr<double>(), d2.ptr<double>());
+        else
+            mahalanobisSquares<0>(blocks, d, mu, Cinv.ptr<double>(), d2.ptr<double>());
         // F is monotonic: the sorted F(d2) are F of the sorted d2, and values in [0, 1] sort in linear time.
         std::vector<double> F(n);
         const double* q = d2.ptr<double>();

@@ -65,6 +65,62 @@ static Plane makePlane(const Vec3d& normal, double offset, const char* normalFie
     return p;
 }
 
+//! Plane j (0: entry, 1: exit) of a view in a Geometry (G: const or not).
+template <class G>
+static auto& planeNormal(G& g, int view, int j)
+{
+    return view == 0 ? (j == 0 ? g.view0Plane1Normal : g.view0Plane2Normal) : (j == 0 ? g.view1Plane1Normal : g.view1Plane2Normal);
+}
+template <class G>
+static auto& planeOffset(G& g, int view, int j)
+{
+    return view == 0 ? (j == 0 ? g.view0Plane1Offset : g.view0Plane2Offset) : (j == 0 ? g.view1Plane1Offset : g.view1Plane2Offset);
+}
+
+static const char* const kPlaneFields[2][2][2] = { { { "view0Plane1Normal", "view0Plane1Offset" },
+                                                     { "view0Plane2Normal", "view0Plane2Offset" } },
+                                                   { { "view1Plane1Normal", "view1Plane1Offset" },
+                                                     { "view1Plane2Normal", "view1Plane2Offset" } } };
+
+//! makePlane() of plane j of a view of g, its fields named.
+static Plane viewPlane(const PrismModel::Geometry& g, int view, int j)
+{
+    return makePlane(planeNormal(g, view, j), planeOffset(g, view, j), kPlaneFields[view][j][0], kPlaneFields[view][j][1]);
+}
+
+//! A view's validated planes into its channel and (as validated) into the geometry `stored`.
+void PrismModelImpl::setChannel(int view, const Plane planes[2], Geometry& stored)
+{
+    for (int j = 0; j < 2; ++j)
+    {
+        const V3& n = planes[j].n;
+        planeNormal(stored, view, j) = Vec3d(n.x(), n.y(), n.z());
+        planeOffset(stored, view, j) = planes[j].d;
+        ch_[view].plane[j] = planes[j];
+    }
+}
+
+/** The ray of a view's centre pixel through its channel, which must reach the scene (throws naming the plane it
+misses), and the side of the exit plane the rays leave to. */
+void PrismModelImpl::traceCentre(int view)
+{
+    const double u0 = view == 0 ? 0.5 * (g_.uSplit - 0.5) : 0.5 * (g_.uSplit + g_.imageSize.width - 0.5);
+    const double v0 = 0.5 * (g_.imageSize.height - 1);
+    ch_[view].centrePixel = V2(u0, v0);
+    V3 c, v;
+    TraceFailure f;
+    if (!trace<0>(view, u0, v0, false, c, v, 0, 0, &f))
+        CV_Error(Error::StsBadArg,
+                 format("PrismModel::Geometry::%s/%s: the plane is not in the field of view %d: the ray of its "
+                        "central pixel (%g, %g) %s plane %d",
+                        kPlaneFields[view][f.surface - 1][0], kPlaneFields[view][f.surface - 1][1], view, u0, v0,
+                        f.status == STATUS_TOTAL_INTERNAL_REFLECTION ? "is totally internally reflected at"
+                                                                     : "misses (is parallel to, or starts beyond)",
+                        f.surface));
+    const Plane& exitPlane = ch_[view].plane[1];
+    ch_[view].sceneSide = exitPlane.n.dot(v) > 0 ? 1.0 : -1.0;
+}
+
 void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* startsOf)
 {
     haveAssigned_ = false;  // until assignParams() has set it: a throw below leaves a model only this repairs
@@ -93,50 +149,21 @@ void PrismModelImpl::setGeometry(const Geometry& g, const PrismModelImpl* starts
         CV_Error(Error::StsBadArg, format("PrismModel::Geometry::glassIndex must be >= 1 (air is 1), got %g",
                                           g.glassIndex));
     Plane planes[2][2];
-    planes[0][0] = makePlane(g.view0Plane1Normal, g.view0Plane1Offset, "view0Plane1Normal", "view0Plane1Offset");
-    planes[0][1] = makePlane(g.view0Plane2Normal, g.view0Plane2Offset, "view0Plane2Normal", "view0Plane2Offset");
-    planes[1][0] = makePlane(g.view1Plane1Normal, g.view1Plane1Offset, "view1Plane1Normal", "view1Plane1Offset");
-    planes[1][1] = makePlane(g.view1Plane2Normal, g.view1Plane2Offset, "view1Plane2Normal", "view1Plane2Offset");
+    for (int view = 0; view < 2; ++view)
+        for (int j = 0; j < 2; ++j)
+            planes[view][j] = viewPlane(g, view, j);
 
     Geometry stored = g;
-    Vec3d* normals[2][2] = { { &stored.view0Plane1Normal, &stored.view0Plane2Normal },
-                             { &stored.view1Plane1Normal, &stored.view1Plane2Normal } };
-    double* offsets[2][2] = { { &stored.view0Plane1Offset, &stored.view0Plane2Offset },
-                              { &stored.view1Plane1Offset, &stored.view1Plane2Offset } };
-    for (int i = 0; i < 2; ++i)
-        for (int j = 0; j < 2; ++j)
-        {
-            const V3& n = planes[i][j].n;
-            *normals[i][j] = Vec3d(n.x(), n.y(), n.z());
-            *offsets[i][j] = planes[i][j].d;
-            ch_[i].plane[j] = planes[i][j];
-        }
+    for (int view = 0; view < 2; ++view)
+        setChannel(view, planes[view], stored);
 
     // The rotation of this model's own geometry is kept when it does not change (assignParams()).
     const bool sameRotation = startsOf == this && g.lensFromWorldRotation == g_.lensFromWorldRotation;
     g_ = stored;
     setPose(g.lensFromWorldRotation, g.lensFromWorldTranslation, !sameRotation);
-    static const char* const planeFields[2][2] = { { "view0Plane1Normal/view0Plane1Offset",
-                                                     "view0Plane2Normal/view0Plane2Offset" },
-                                                   { "view1Plane1Normal/view1Plane1Offset",
-                                                     "view1Plane2Normal/view1Plane2Offset" } };
     for (int view = 0; view < 2; ++view)
     {
-        const double u0 = view == 0 ? 0.5 * (g.uSplit - 0.5) : 0.5 * (g.uSplit + g.imageSize.width - 0.5);
-        const double v0 = 0.5 * (g.imageSize.height - 1);
-        ch_[view].centrePixel = V2(u0, v0);
-        V3 c, v;
-        TraceFailure f;
-        if (!trace<0>(view, u0, v0, false, c, v, 0, 0, &f))
-            CV_Error(Error::StsBadArg,
-                     format("PrismModel::Geometry::%s: the plane is not in the field of view %d: the ray of its "
-                            "central pixel (%g, %g) %s plane %d",
-                            planeFields[view][f.surface - 1], view, u0, v0,
-                            f.status == STATUS_TOTAL_INTERNAL_REFLECTION ? "is totally internally reflected at"
-                                                                         : "misses (is parallel to, or starts beyond)",
-                            f.surface));
-        const Plane& exitPlane = ch_[view].plane[1];
-        ch_[view].sceneSide = exitPlane.n.dot(v) > 0 ? 1.0 : -1.0;
+        traceCentre(view);
         if (startsOf)
         {
             const Channel& from = startsOf->ch_[view];
@@ -174,15 +201,18 @@ void PrismModelImpl::setPose(const Vec3d& rotation, const Vec3d& translation, bo
     identityE_ = rotation == Vec3d() && translation == Vec3d();
 }
 
-//! Whether a and b differ at most in the lensFromWorld pose (all else bit for bit the same).
-static bool sameExceptPose(const PrismModel::Geometry& a, const PrismModel::Geometry& b)
+/** Whether a and b differ at most in the lensFromWorld pose and, if view is 0 or 1, in that view's planes (all else
+bit for bit the same). */
+static bool sameExcept(const PrismModel::Geometry& a, const PrismModel::Geometry& b, int view)
 {
-    return a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.skew == b.skew && a.k1 == b.k1 &&
-           a.k2 == b.k2 && a.imageSize == b.imageSize && a.uSplit == b.uSplit && a.glassIndex == b.glassIndex &&
-           a.view0Plane1Normal == b.view0Plane1Normal && a.view0Plane1Offset == b.view0Plane1Offset &&
-           a.view0Plane2Normal == b.view0Plane2Normal && a.view0Plane2Offset == b.view0Plane2Offset &&
-           a.view1Plane1Normal == b.view1Plane1Normal && a.view1Plane1Offset == b.view1Plane1Offset &&
-           a.view1Plane2Normal == b.view1Plane2Normal && a.view1Plane2Offset == b.view1Plane2Offset;
+    if (!(a.fx == b.fx && a.fy == b.fy && a.cx == b.cx && a.cy == b.cy && a.skew == b.skew && a.k1 == b.k1 &&
+          a.k2 == b.k2 && a.imageSize == b.imageSize && a.uSplit == b.uSplit && a.glassIndex == b.glassIndex))
+        return false;
+    for (int v = 0; v < 2; ++v)
+        for (int j = 0; j < 2 && v != view; ++j)
+            if (!(planeNormal(a, v, j) == planeNormal(b, v, j) && planeOffset(a, v, j) == planeOffset(b, v, j)))
+                return false;
+    return true;
 }
 
 std::vector<String> PrismModelImpl::paramNames() const
@@ -220,7 +250,8 @@ void PrismModelImpl::getParams(OutputArray params) const
     }
 }
 
-bool PrismModelImpl::geometryFromParams(const double* p, Geometry& g, int& bad) const
+bool PrismModelImpl::geometryFromParams(const double* p, Geometry& g, int& bad, const double* reuseK,
+                                        const Geometry* reuseG) const
 {
     for (int i = 0; i < NUM_PARAMS; ++i)
         if (!std::isfinite(p[i]))
@@ -243,8 +274,13 @@ bool PrismModelImpl::geometryFromParams(const double* p, Geometry& g, int& bad) 
                     bad = base + a;
                     return false;
                 }
-            const V3 n = V3(std::tan(p[base]), std::tan(p[base + 1]), 1).normalized();
-            *normals[view][j] = Vec3d(n.x(), n.y(), n.z());
+            if (reuseK && std::memcmp(p + base, reuseK + base, 3 * sizeof(double)) == 0)
+                *normals[view][j] = planeNormal(*reuseG, view, j);  // the same angles, bit for bit: the same normal
+            else
+            {
+                const V3 n = V3(std::tan(p[base]), std::tan(p[base + 1]), 1).normalized();
+                *normals[view][j] = Vec3d(n.x(), n.y(), n.z());
+            }
             *offsets[view][j] = p[base + 2];
         }
     for (int i = 0; i < 3; ++i)
@@ -284,28 +320,52 @@ bool PrismModelImpl::assignParams(const double* k)
 {
     Geometry g;
     int bad;
-    if (!geometryFromParams(k, g, bad))
+    // The planes whose angles did not change since the last assignment keep their normals (no tangents again).
+    if (!geometryFromParams(k, g, bad, haveAssigned_ ? assignedK_ : 0, &assigned_))
         return false;
-    if (haveAssigned_ && sameExceptPose(g, assigned_))
+    if (haveAssigned_ && sameExcept(g, assigned_, -1))
     {
         // Only the lens pose moved since the last assignment (a drawn lensFromWorld): the channels (planes, traced
         // centre rays, starts) are in the lens frame and stay; setGeometry() would redo them, and validate, to
         // the same values.
         setPose(g.lensFromWorldRotation, g.lensFromWorldTranslation, g.lensFromWorldRotation != g_.lensFromWorldRotation);
-        assigned_ = g;
-        return true;
     }
-    try
+    else if (haveAssigned_ && (sameExcept(g, assigned_, 0) || sameExcept(g, assigned_, 1)))
     {
-        setGeometry(g, this);  // keeps this model's ray-aiming starts, as withParams() keeps the source's
+        // One view's planes moved (and perhaps the pose): the other channel depends on nothing that changed, so
+        // only this one is validated, traced and derived again, as setGeometry() would (the same functions).
+        const int view = sameExcept(g, assigned_, 0) ? 0 : 1;
+        haveAssigned_ = false;  // until this has succeeded, as in setGeometry()
+        try
+        {
+            const Plane planes[2] = {viewPlane(g, view, 0), viewPlane(g, view, 1)};
+            Geometry stored = g_;
+            setChannel(view, planes, stored);
+            const bool rotationChanged = g.lensFromWorldRotation != g_.lensFromWorldRotation;
+            g_ = stored;
+            setPose(g.lensFromWorldRotation, g.lensFromWorldTranslation, rotationChanged);
+            traceCentre(view);
+        }
+        catch (const cv::Exception&)
+        {
+            return false;  // withParams() throws the same
+        }
     }
-    catch (const cv::Exception&)
+    else
     {
-        return false;  // e.g. a plane out of the field of view: withParams() throws the same
+        try
+        {
+            setGeometry(g, this);  // keeps this model's ray-aiming starts, as withParams() keeps the source's
+        }
+        catch (const cv::Exception&)
+        {
+            return false;  // e.g. a plane out of the field of view: withParams() throws the same
+        }
     }
     // The geometry as the parameters give it (g_ holds the planes as validated, which may differ from it in the
-    // last bit), to compare the next assignment with.
+    // last bit), to compare the next assignment with, and the parameters themselves.
     assigned_ = g;
+    std::copy(k, k + NUM_PARAMS, assignedK_);
     haveAssigned_ = true;
     return true;
 }

@@ -138,8 +138,15 @@ private:
     void setGeometry(const Geometry& g, const PrismModelImpl* startsOf = 0);
     //! g_'s lensFromWorld pose and R_, dR_ (Rodrigues, only when rotationChanged), t_, identityE_ from it.
     void setPose(const Vec3d& rotation, const Vec3d& translation, bool rotationChanged);
-    //! The geometry of parameters p (withParams()); false with `bad` the first entry withParams() rejects.
-    bool geometryFromParams(const double* p, Geometry& g, int& bad) const;
+    /** The geometry of parameters p (withParams()); false with `bad` the first entry withParams() rejects. With
+    reuseK, the normal of a plane whose angles are those of reuseK bit for bit is taken from reuseG, the geometry
+    of reuseK (assignParams(): the same tangents again otherwise). */
+    bool geometryFromParams(const double* p, Geometry& g, int& bad, const double* reuseK = 0,
+                            const Geometry* reuseG = 0) const;
+    //! A view's planes (validated) into ch_ and `stored` (setGeometry(), assignParams()).
+    void setChannel(int view, const Plane planes[2], Geometry& stored);
+    //! The centre pixel's ray of a view traced through its channel; throws when it misses a plane.
+    void traceCentre(int view);
     void buildStart(int view);
     int aim(int view, const V3& x, V2& p, V3& c, V3& v) const;
     static void checkView(int view)
@@ -164,6 +171,7 @@ private:
     bool identityE_ = true;
     Geometry assigned_;          // the geometry of the last assignParams() (from its parameters), when
     bool haveAssigned_ = false;  // no setGeometry() came after it: the next may then move the pose alone
+    double assignedK_[NUM_PARAMS];  // and those parameters (valid with haveAssigned_)
 };
 
 }  // namespace prism

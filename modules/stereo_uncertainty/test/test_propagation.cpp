@@ -1221,6 +1221,77 @@ TEST(StereoUncertainty_UnscentedPropagator, directSinglePointPathEqualsTheGenera
     EXPECT_EQ(1, failed);
 }
 
+TEST(StereoUncertainty_Propagation, batchIsTheSameOnOneAndTwoThreads)
+{
+    // propagateBatch() splits its rows over the threads (cv::parallel_for_): every figure and status must be the
+    // same to the bit on 1 and on 2 threads, for the linearization and the UT, without and with calibration error.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    RNG rng(31);
+    Mat P(40, 4, CV_64F);
+    for (int i = 0; i < P.rows; ++i)
+    {
+        imagePointsOf(*rig, Vec3d(rng.uniform(-300., 500.), rng.uniform(-400., 400.), rng.uniform(1000., 3000.)))
+            .reshape(1, 1).copyTo(P.row(i));
+        for (int c = 0; c < 4; ++c)
+            P.at<double>(i, c) += rng.gaussian(1.0);
+    }
+    P.at<double>(7, 2) = std::numeric_limits<double>::quiet_NaN();  // a row with its own status
+    const int threads = getNumThreads();
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+        for (const bool calibration : {false, true})
+        {
+            InputErrors errors;
+            if (calibration)
+                errors.paramCov = relativeParamCov(*rig);
+            Mat means[2], covs[2], biases[2], status[2];
+            for (int t = 0; t < 2; ++t)
+            {
+                setNumThreads(t == 0 ? 1 : std::max(2, threads));
+                prop->propagateBatch(tri, P, errors, means[t], covs[t], biases[t], status[t]);
+            }
+            setNumThreads(threads);
+            SCOPED_TRACE(prop->getDefaultName() + (calibration ? " with Sigma_k" : ""));
+            EXPECT_EQ(1, countNonZero(status[0] != STATUS_OK));
+            EXPECT_EQ(0, countNonZero(status[0] != status[1]));
+            // NaN rows compare unequal to themselves: compare the bits.
+            for (const auto& m : {std::make_pair(means[0], means[1]), std::make_pair(covs[0], covs[1]),
+                                  std::make_pair(biases[0], biases[1])})
+                EXPECT_EQ(0, std::memcmp(m.first.data, m.second.data, m.first.total() * m.first.elemSize()));
+        }
+}
+
+TEST(StereoUncertainty_Propagation, paramCovChangedInPlaceIsCheckedAgain)
+{
+    // Sigma_k is checked, and its square root taken, once per thread for the last matrix seen: a matrix changed in
+    // place between calls (same buffer, other values) must be taken as the new one, and an invalid one rejected.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(60, -40, 1500));
+    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
+    InputErrors errors;
+    errors.paramCov = relativeParamCov(*rig);
+    const PointUncertainty before = ut->propagatePoint(tri, p, errors);
+    errors.paramCov.at<double>(0, 0) *= 100;  // fx of view 0: sigma x 10
+    const PointUncertainty changed = ut->propagatePoint(tri, p, errors);
+    InputErrors other;
+    other.paramCov = relativeParamCov(*rig) * 2;
+    ut->propagatePoint(tri, p, other);  // another Sigma_k in between: the next call checks its matrix anew
+    InputErrors fresh;
+    fresh.paramCov = errors.paramCov.clone();
+    const PointUncertainty expected = ut->propagatePoint(tri, p, fresh);
+    ASSERT_EQ(STATUS_OK, changed.status);
+    EXPECT_GT(maxAbs(Mat(changed.covariance) - Mat(before.covariance)), 1e-3 * maxAbs(Mat(before.covariance)));
+    EXPECT_EQ(0.0, maxAbs(Mat(changed.covariance) - Mat(expected.covariance)));
+    EXPECT_EQ(0.0, cv::norm(changed.mean - expected.mean, NORM_INF));
+    errors.paramCov.at<double>(1, 1) = -1;  // no longer a covariance
+    EXPECT_THROW(ut->propagatePoint(tri, p, errors), cv::Exception);
+    errors.paramCov.at<double>(1, 1) = fresh.paramCov.at<double>(1, 1);
+    const PointUncertainty again = ut->propagatePoint(tri, p, errors);
+    EXPECT_EQ(0.0, maxAbs(Mat(again.covariance) - Mat(expected.covariance)));
+}
+
 TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

@@ -854,6 +854,16 @@ public:
             if (!(std::abs(det) > 0))
                 break;
             double sx = (Jd(1, 1) * ex - Jd(0, 1) * ey) / det, sy = (Jd(0, 0) * ey - Jd(1, 0) * ex) / det;
+            // Near a pole of the rational factor |Jd| grows like 1/(r* - r)^2: rounding (x, y) to doubles alone
+            // leaves a residual |Jd| ulp(x, y) above tol. A Newton step of a few ulps of (x, y) is that rounding:
+            // the point is converged to those ulps. The residual must still be small (1e-8 relative): a few ulps
+            // from the pole itself the step is tiny too, but the residual there is huge.
+            if (std::max(std::abs(sx), std::abs(sy)) <= 4 * DBL_EPSILON * (std::abs(x) + std::abs(y)) &&
+                std::max(std::abs(ex), std::abs(ey)) <= 1e-8 * (1 + std::abs(xd0) + std::abs(yd0)))
+            {
+                converged = true;
+                break;
+            }
             for (int h = 0; h < 60 && !((x - sx) * (x - sx) + (y - sy) * (y - sy) < V.foldR2); ++h)
             {
                 sx *= 0.5;

@@ -645,6 +645,46 @@ TEST(StereoUncertainty_PinholeRigModel, backprojectBeyondTheFoldOf14Coefficients
 // Tangential terms are not radially symmetric and are checked per point: with p1 = 0.3 (absurdly strong) the
 // Jacobian of the distortion, det = (1 + 2 p1 y)(1 + 6 p1 y) - 4 p1^2 x^2, is negative for x = 0 and
 // -1/(2 p1) < y < -1/(6 p1), although the radial part (none) never folds.
+// Inside the fold radius every pixel is the image of one direction, also near a pole of the rational factor
+// (stereo_calib's view 1, r* = 1.165: between 0.9 r* and 0.9995 r* the pixels run from u ~ 800 to ~ 9e4 px;
+// stereo_calib writes no image size, so none of them is outside the image). There dr_d/dr grows like
+// 1/(r* - r)^2, and rounding the undistorted point to doubles alone leaves a residual of |dr_d/dr| ulp(r) in
+// the distorted coordinates, above a tolerance fixed there: about half of these pixels and of their neighbours
+// failed as no_convergence (from u ~ 3000 px on), and Monte Carlo at (17.4, 0, 15) dropped 91% of its samples
+// with status ok, its sigma x 5% below linearization's.
+TEST(StereoUncertainty_PinholeRigModel, pixelsNearThePoleOfTheRationalModelBackproject)
+{
+    const Ptr<PinholeRigModel> rig = su_test::stereoCalibRig();
+    const double rStar = rig->distortionFoldRadius(0);
+    Mat Rm, tm;
+    rig->getPose(0, Rm, tm);
+    const Matx33d R(Rm);
+    const Vec3d t(tm);
+    const Vec2d c(rig->cameraMatrix(0).at<double>(0, 2), rig->cameraMatrix(0).at<double>(1, 2));
+    RNG rng(11);
+    for (int i = 0; i < 2000; ++i)
+    {
+        const double r = rStar * rng.uniform(0.9, 0.9995), phi = rng.uniform(0., 2 * CV_PI);
+        const Vec3d X = R.t() * (Vec3d(r * std::cos(phi), r * std::sin(phi), 1) * 10 - t);
+        Vec2d uv;
+        ASSERT_EQ(STATUS_OK, rig->projectPoint(0, X, uv)) << "r " << r;
+        Ray ray;
+        ASSERT_EQ(STATUS_OK, rig->backprojectPoint(0, uv, ray)) << "r / r* " << r / rStar << " pixel " << uv;
+        EXPECT_LE(cv::norm(ray.v - normalize(X - ray.c)), 1e-9) << "r / r* " << r / rStar;
+        // A neighbour half a pixel further out (a direction still inside r*) and one further in come back
+        // onto themselves: relative to their distance from the principal point, the round trip is exact to
+        // the conditioning r / (r* - r) <= 2000 times a few ulps (~4e-12), here with a margin of 25.
+        for (const double du : {0.5, -0.5})
+        {
+            const Vec2d q = uv + du * Vec2d(std::cos(phi), std::sin(phi));
+            ASSERT_EQ(STATUS_OK, rig->backprojectPoint(0, q, ray)) << "r / r* " << r / rStar << " pixel " << q;
+            Vec2d back;
+            ASSERT_EQ(STATUS_OK, rig->projectPoint(0, ray.c + 10 * ray.v, back));
+            EXPECT_LE(cv::norm(back - q), kRoundTripTolPx + 1e-10 * cv::norm(q - c)) << "pixel " << q;
+        }
+    }
+}
+
 TEST(StereoUncertainty_PinholeRigModel, tangentialFoldIsDistortionFold)
 {
     const Ptr<PinholeRigModel> rig = singleView((Mat_<double>(1, 4) << 0, 0, 0.3, 0));

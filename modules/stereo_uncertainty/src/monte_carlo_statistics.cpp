@@ -107,18 +107,20 @@ static void sortUnitInterval(std::vector<double>& u)
     if (n < 2)
         return;
     const auto bucket = [n](double x) { return std::min(n - 1, (size_t)(std::max(0.0, x) * n)); };
-    std::vector<size_t> start(n + 1, 0);
+    // One array (32 bits: n is an int): the counts, their prefix sums (each bucket's start), then, as the values
+    // are placed, each bucket's end. Fresh memory costs page faults: a 10^6-sample run of one point spent 0.1 s
+    // of its 0.9 s CPU time in the kernel, most of it first touching the statistics' buffers.
+    std::vector<uint32_t> end(n + 1, 0);
     for (const double x : u)
-        ++start[bucket(x) + 1];
+        ++end[bucket(x) + 1];
     for (size_t b = 0; b < n; ++b)
-        start[b + 1] += start[b];
-    std::vector<size_t> next(start.begin(), start.end() - 1);
+        end[b + 1] += end[b];
     std::vector<double> out(n);
     for (const double x : u)
-        out[next[bucket(x)]++] = x;
-    for (size_t b = 0; b < n; ++b)
-        if (start[b + 1] - start[b] > 1)
-            std::sort(out.begin() + start[b], out.begin() + start[b + 1]);
+        out[end[bucket(x)]++] = x;
+    for (size_t b = 0, begin = 0; b < n; begin = end[b++])  // bucket b: [end[b - 1], end[b])
+        if (end[b] - begin > 1)
+            std::sort(out.begin() + begin, out.begin() + end[b]);
     u.swap(out);
 }
 
@@ -330,6 +332,7 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     mc.stderrLower.create(d, 1, CV_64F);
     mc.stderrUpper.create(d, 1, CV_64F);
     const double qlo = 0.5 * (1 - probability), qhi = 0.5 * (1 + probability);
+    std::vector<double> v(n);  // one column at a time, then the distribution function values
     for (int c = 0; c < d; ++c)
     {
         const double var = C.at<double>(c, c), sd = std::sqrt(var);
@@ -337,7 +340,6 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        std::vector<double> v(n);
         double* out = v.data();
         forEachRow(blocks, [&](const double* y) { *out++ = y[c]; });
         selectCentralQuantiles(v, probability);  // quantileSorted() and quantileStdErr() below read only those
@@ -350,15 +352,19 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     Mat Cinv;
     if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
-        Mat d2(n, 1, CV_64F);
+        // The distances into a matrix of their own when the caller keeps them, else into v (the columns' values
+        // are no longer needed), where their distribution function values then replace them.
+        Mat d2;
+        if (keepSamples)
+            d2.create(n, 1, CV_64F);
+        double* q = keepSamples ? d2.ptr<double>() : v.data();
         CV_Assert(Cinv.isContinuous());
         if (d == 3)
-            mahalanobisSquares<3>(blocks, d, mu, Cinv.ptr<double>(), d2.ptr<double>());
+            mahalanobisSquares<3>(blocks, d, mu, Cinv.ptr<double>(), q);
         else
-            mahalanobisSquares<0>(blocks, d, mu, Cinv.ptr<double>(), d2.ptr<double>());
+            mahalanobisSquares<0>(blocks, d, mu, Cinv.ptr<double>(), q);
         // F is monotonic: the sorted F(d2) are F of the sorted d2, and values in [0, 1] sort in linear time.
-        std::vector<double> F(n);
-        const double* q = d2.ptr<double>();
+        std::vector<double>& F = v;
         for (int k = 0; k < n; ++k)
             F[k] = chiSquaredCdf(q[k], d);
         sortUnitInterval(F);

@@ -232,11 +232,10 @@ static void forEachRow(const std::vector<Mat>& blocks, F f)
             f(Y.ptr<double>(i));
 }
 
-/** The second pass over the samples: sum e e^T into C (d x d row-major, zeroed; its lower triangle summed, then
-mirrored: e_a e_b = e_b e_a, so the same sums as the full square) and sum e_a^4 into m4, e = y - mu, in sample
-order. D: d fixed at compile time (3, one point: the loops unrolled, e in registers), or 0 for any d. */
-template <int D>
-static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const double* mu, double* C, double* m4)
+/** f(e, d) for the deviation e = y - mu of every row y of the blocks, in order. D: d fixed at compile time (3, one
+point: f's loops unrolled, e in registers), or 0 for d = dRuntime. */
+template <int D, typename F>
+static void forEachDeviation(const std::vector<Mat>& blocks, int dRuntime, const double* mu, F f)
 {
     const int d = D > 0 ? D : dRuntime;
     AutoBuffer<double, 16> buf(d);
@@ -244,6 +243,16 @@ static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const doub
     forEachRow(blocks, [&](const double* y) {
         for (int c = 0; c < d; ++c)
             e[c] = y[c] - mu[c];
+        f(e, d);
+    });
+}
+
+/** The second pass over the samples: sum e e^T into C (d x d row-major, zeroed; its lower triangle summed, then
+mirrored: e_a e_b = e_b e_a, so the same sums as the full square) and sum e_a^4 into m4, in sample order. */
+template <int D>
+static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const double* mu, double* C, double* m4)
+{
+    forEachDeviation<D>(blocks, dRuntime, mu, [&](const double* e, int d) {
         for (int a = 0; a < d; ++a)
         {
             double* row = C + a * d;
@@ -252,22 +261,17 @@ static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const doub
             m4[a] += e[a] * e[a] * e[a] * e[a];
         }
     });
-    for (int a = 0; a < d; ++a)
+    for (int a = 0; a < dRuntime; ++a)
         for (int b = 0; b < a; ++b)
-            C[b * d + a] = C[a * d + b];
+            C[b * dRuntime + a] = C[a * dRuntime + b];
 }
 
-//! The squared Mahalanobis distances e^T Cinv e (Cinv d x d row-major) of the samples, in order, into d2 (D as above).
+//! The squared Mahalanobis distances e^T Cinv e (Cinv d x d row-major) of the samples, in order, into d2.
 template <int D>
 static void mahalanobisSquares(const std::vector<Mat>& blocks, int dRuntime, const double* mu, const double* Cinv,
                                double* d2)
 {
-    const int d = D > 0 ? D : dRuntime;
-    AutoBuffer<double, 16> buf(d);
-    double* e = buf.data();
-    forEachRow(blocks, [&](const double* y) {
-        for (int c = 0; c < d; ++c)
-            e[c] = y[c] - mu[c];
+    forEachDeviation<D>(blocks, dRuntime, mu, [&](const double* e, int d) {
         double q = 0;
         for (int a = 0; a < d; ++a)
         {

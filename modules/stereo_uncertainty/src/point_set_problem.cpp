@@ -195,9 +195,11 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
 
 // ---- the algorithm T as a black box -------------------------------------------------------------------
 
-PointSetProblem::CalibrationSample::CalibrationSample(const PointSetProblem& problem)
-    : prob_(problem), k_(problem.kMean_.ptr<double>(), problem.kMean_.ptr<double>() + problem.np_)
+PointSetProblem::CalibrationSample::CalibrationSample(const PointSetProblem& problem) : prob_(problem)
 {
+    if (problem.active_.empty())
+        return;  // nothing is drawn: evaluate() never asks (no copy of the model per thread and call)
+    k_.assign(problem.kMean_.ptr<double>(), problem.kMean_.ptr<double>() + problem.np_);
     if (const InPlaceParams* m = dynamic_cast<const InPlaceParams*>(problem.model_.get()))
     {
         model_ = m->copyForUpdates();

@@ -107,7 +107,8 @@ private:
 };
 
 /** The model at drawn calibrations, for one thread: a copy of the problem's model whose parameters are
-updated in place (the module's models, detail::InPlaceParams), or, for other models, rebuilt by withParams(). */
+updated in place (the module's models, detail::InPlaceParams), or, for other models, rebuilt by withParams(); empty
+(no copy) when the problem draws no calibration parameter. */
 class PointSetProblem::CalibrationSample
 {
 public:

@@ -29,6 +29,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Boost.Math (header-only, Debian libboost-math-dev): chi-squared and normal distributions.
 find_package(Boost 1.71 REQUIRED)
 find_package(Threads REQUIRED)
+# zlib (Debian zlib1g-dev, OpenCV's own dependency): the file readers inflate "*.gz" files as cv::FileStorage does.
+find_package(ZLIB REQUIRED)
 if(SU_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make pkg-config libopencv-dev libeigen3-dev libgtest-dev libbenchmark-dev libboost-math-dev
-          python3 python3-numpy python3-matplotlib doxygen texlive-binaries libjs-mathjax
+          zlib1g-dev python3 python3-numpy python3-matplotlib doxygen texlive-binaries libjs-mathjax
           opencv-doc clang libclang-rt-14-dev llvm)
 # clang, its sanitizer runtimes and llvm (llvm-symbolizer, for file:line in the reports): test/sanitizers.sh and
 # test/fuzz.sh. clang-14 only recommends llvm-14, which --no-install-recommends leaves out.

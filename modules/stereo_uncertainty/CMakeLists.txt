@@ -20,6 +20,11 @@ if(COMMAND ocv_define_module)
   get_target_property(_su_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
   find_package(Boost 1.71 REQUIRED)  # Boost.Math, header-only
   list(APPEND _su_eigen_inc ${Boost_INCLUDE_DIRS})
+  # zlib: the file readers inflate "*.gz" files as cv::FileStorage does, to check them before its parser.
+  find_package(ZLIB REQUIRED)
+  if(TARGET ${the_module})
+    ocv_target_link_libraries(${the_module} PRIVATE ZLIB::ZLIB)
+  endif()
   foreach(_t ${the_module} opencv_test_stereo_uncertainty opencv_perf_stereo_uncertainty)
     if(TARGET ${_t})
       target_include_directories(${_t} SYSTEM PRIVATE ${_su_eigen_inc})
@@ -30,6 +35,7 @@ if(COMMAND ocv_define_module)
     # White-box tests (test_triangulation_solver.cpp: the inline 3x3 solver) include src/ headers, as in the
     # standalone build below; ocv_define_module gives the test target only include/ and test/.
     target_include_directories(opencv_test_stereo_uncertainty PRIVATE ${CMAKE_CURRENT_LIST_DIR}/src)
+    ocv_target_link_libraries(opencv_test_stereo_uncertainty PRIVATE ZLIB::ZLIB)  # test_io.cpp writes .gz files
   endif()
   return()
 endif()
@@ -41,7 +47,7 @@ add_library(opencv_stereo_uncertainty SHARED ${_su_sources} ${_su_headers})
 target_include_directories(opencv_stereo_uncertainty
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(opencv_stereo_uncertainty PUBLIC ${OpenCV_LIBS} PRIVATE Eigen3::Eigen Boost::headers)
+target_link_libraries(opencv_stereo_uncertainty PUBLIC ${OpenCV_LIBS} PRIVATE Eigen3::Eigen Boost::headers ZLIB::ZLIB)
 target_include_directories(opencv_stereo_uncertainty SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Hidden visibility as in OpenCV's own build: only CV_EXPORTS symbols are exported.
 target_compile_definitions(opencv_stereo_uncertainty PRIVATE CVAPI_EXPORTS)
@@ -54,7 +60,8 @@ target_compile_options(opencv_stereo_uncertainty PRIVATE ${SU_WARNING_FLAGS})
 if(SU_BUILD_TESTS)
   file(GLOB _su_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(opencv_test_stereo_uncertainty ${_su_tests})
-  target_link_libraries(opencv_test_stereo_uncertainty PRIVATE opencv_stereo_uncertainty GTest::gtest Eigen3::Eigen)
+  target_link_libraries(opencv_test_stereo_uncertainty PRIVATE opencv_stereo_uncertainty GTest::gtest Eigen3::Eigen
+                                                              ZLIB::ZLIB)
   target_include_directories(opencv_test_stereo_uncertainty PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/test)
   target_compile_definitions(opencv_test_stereo_uncertainty PRIVATE STEREO_UNCERTAINTY_STANDALONE)
   target_compile_options(opencv_test_stereo_uncertainty PRIVATE ${SU_WARNING_FLAGS})

@@ -14,6 +14,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <zlib.h>
+
 namespace cv {
 namespace stereo_uncertainty {
 
@@ -123,12 +125,48 @@ Mat readRotation(const String& file, const FileNode& n, const String& name)
 
 // ---- files -----------------------------------------------------------------------------------------
 
+/** cv::FileStorage reads a file through zlib when its last extension is "gz" or "gz" and a digit (its
+compression level), as in FileStorage::Impl::open. */
+bool gzipName(const String& file)
+{
+    const size_t dot = file.rfind('.');
+    if (dot == String::npos || file.compare(dot, 3, ".gz") != 0)
+        return false;
+    return file.size() == dot + 3 || (file.size() == dot + 4 && std::isdigit((unsigned char)file[dot + 3]));
+}
+
+/** The text cv::FileStorage will parse: the file's bytes, inflated as FileStorage inflates them for a gzip name,
+so that the YAML structure check below sees what the parser would (the parser hangs on a compressed file too). */
 String readText(const String& file)
 {
-    std::ifstream in(file, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    if (!gzipName(file))
+    {
+        std::ifstream in(file, std::ios::binary);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }
+    // A calibration or covariance file is kilobytes; a larger inflated text is not one (nor a zip bomb's).
+    const size_t kMaxInflated = (size_t)256 << 20;
+    gzFile gz = gzopen(file.c_str(), "rb");
+    if (!gz)
+        fileError(Error::StsObjectNotFound, file, "cannot open the file for reading");
+    String text;
+    std::vector<char> chunk(1 << 16);
+    int n = 0;
+    while ((n = gzread(gz, chunk.data(), (unsigned)chunk.size())) > 0 && text.size() <= kMaxInflated)
+        text.append(chunk.data(), (size_t)n);
+    // A truncated archive reads as far as it goes, with Z_BUF_ERROR left in gzerror (zlib's manual, gzread).
+    int code = Z_OK;
+    String zlibMessage = gzerror(gz, &code);
+    gzclose(gz);
+    if (zlibMessage.compare(0, file.size() + 2, file + ": ") == 0)  // zlib names the file as well
+        zlibMessage.erase(0, file.size() + 2);
+    if (n < 0 || (code != Z_OK && code != Z_STREAM_END))
+        fileError(Error::StsParseError, file, "not a valid gzip file (zlib: " + zlibMessage + ")");
+    if (text.size() > kMaxInflated)
+        fileError(Error::StsParseError, file, "the compressed file inflates to more than 256 MiB");
+    return text;
 }
 
 /** cv::FileStorage recognizes YAML by its first line "%YAML:1.0"; hand-written YAML often has none. Returns

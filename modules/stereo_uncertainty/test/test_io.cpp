@@ -12,6 +12,8 @@
 #include <random>
 #include <sstream>
 
+#include <zlib.h>
+
 namespace opencv_test {
 namespace {
 
@@ -816,6 +818,52 @@ TEST(StereoUncertainty_IO, yamlThatHangsOpenCvsParserIsRefused)
     edited.replace(edited.find("---"), 3, "--- # the paper's rig\r");
     std::ofstream(in, std::ios::binary) << edited << "...\r\n";
     EXPECT_TRUE(sameModel(readModel(in + "," + ex), builtinModel("paper-rig"), false));
+}
+
+/** Writes `text` gzip-compressed, as cv::FileStorage writes a "*.gz" file. */
+void writeGzip(const std::string& path, const std::string& text)
+{
+    gzFile gz = gzopen(path.c_str(), "wb");
+    ASSERT_TRUE(gz != nullptr);
+    ASSERT_EQ(gzwrite(gz, text.data(), (unsigned)text.size()), (int)text.size());
+    ASSERT_EQ(gzclose(gz), Z_OK);
+}
+
+TEST(StereoUncertainty_IO, gzipFileIsCheckedAsTheParserWillReadIt)
+{
+    // cv::FileStorage inflates a "*.gz" (or "*.gz<level>") file before its parser: a compressed text that would
+    // send the parser into its endless loop must be refused too, and what FileStorage writes must still read.
+    TempDir dir;
+    for (const char* name : {"hang.yml.gz", "hang.gz", "hang.yml.gz9"})
+    {
+        const std::string file = dir.file(name);
+        writeGzip(file, "%YAML:1.0\na: 1\n...\n-x\nr\n");
+        EXPECT_TRUE(throwsWith([&] { readCalibration(file); }, Error::StsParseError,
+                               {file + ": not a YAML file cv::FileStorage can read",
+                                "line 4: content after the end of the YAML document"}))
+            << name;
+        EXPECT_TRUE(throwsWith([&] { readParamCovariance(file, builtinModel("paper-rig")); }, Error::StsParseError,
+                               {"line 4: content after the end of the YAML document"}))
+            << name;
+    }
+    // The stereo_calib pair compressed by cv::FileStorage itself, and by hand without the "%YAML" line.
+    const std::string in = dir.file("intrinsics.yml.gz"), ex = dir.file("extrinsics.yml.gz");
+    writePaperRigPair(in, ex);
+    EXPECT_TRUE(sameModel(readModel(in + "," + ex), builtinModel("paper-rig"), false));
+    const std::string plainIn = dir.file("intrinsics.yml"), plainEx = dir.file("extrinsics.yml");
+    writePaperRigPair(plainIn, plainEx);
+    std::stringstream text;
+    text << std::ifstream(plainIn).rdbuf();
+    const std::string bare = dir.file("bare.yml.gz");
+    writeGzip(bare, text.str().substr(text.str().find('\n') + 1));  // from "---" on
+    EXPECT_TRUE(sameModel(readModel(bare + "," + plainEx), builtinModel("paper-rig"), false));
+    // A truncated archive is a parse error naming the file, not a crash or a half-read model.
+    std::stringstream gz;
+    gz << std::ifstream(in, std::ios::binary).rdbuf();
+    const std::string cut = dir.file("cut.yml.gz");
+    std::ofstream(cut, std::ios::binary) << gz.str().substr(0, gz.str().size() / 2);
+    EXPECT_TRUE(throwsWith([&] { readModel(cut + "," + ex); }, Error::StsParseError,
+                           {cut + ": not a valid gzip file (zlib: unexpected end of file)"}));
 }
 
 TEST(StereoUncertainty_IO, emptyFile)

@@ -908,8 +908,8 @@ TEST(StereoUncertainty_Propagation, batchRowWithNanOrInfGetsItsOwnStatus)
     P.at<double>(1, 2) = std::numeric_limits<double>::quiet_NaN();
     Mat PInf = P.clone();
     PInf.at<double>(1, 2) = std::numeric_limits<double>::infinity();
-    InputErrors e;
-    e.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.25));
+    InputErrors errors;
+    errors.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.25));
     MonteCarloPropagator::Params mp;
     mp.numSamples = 200;
     const Ptr<ErrorPropagator> methods[3] = {LinearizationPropagator::create(), UnscentedPropagator::create(),
@@ -918,7 +918,7 @@ TEST(StereoUncertainty_Propagation, batchRowWithNanOrInfGetsItsOwnStatus)
         for (const Mat& in : {P, PInf})
         {
             Mat means, covs, biases, status;
-            ASSERT_NO_THROW(m->propagateBatch(tri, in, e, means, covs, biases, status)) << m->getDefaultName();
+            ASSERT_NO_THROW(m->propagateBatch(tri, in, errors, means, covs, biases, status)) << m->getDefaultName();
             ASSERT_EQ(3, status.rows);
             EXPECT_EQ(STATUS_INVALID_INPUT, status.at<int>(1)) << m->getDefaultName();
             for (int c = 0; c < 3; ++c)
@@ -929,7 +929,7 @@ TEST(StereoUncertainty_Propagation, batchRowWithNanOrInfGetsItsOwnStatus)
                 EXPECT_TRUE(checkRange(means.row(row)) && checkRange(covs.row(row)));
                 if (m.dynamicCast<MonteCarloPropagator>())
                     continue;  // a batch row's draws depend on its index, not those of a single point
-                const PointUncertainty alone = m->propagatePoint(tri, in.row(row), e);
+                const PointUncertainty alone = m->propagatePoint(tri, in.row(row), errors);
                 EXPECT_LE(maxAbs(means.row(row) - Mat(alone.mean).t()), 1e-9) << m->getDefaultName();
                 EXPECT_LE(maxAbs(covs.row(row) - Mat(alone.covariance).reshape(1, 1)),
                           1e-9 * maxAbs(Mat(alone.covariance))) << m->getDefaultName();

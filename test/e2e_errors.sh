@@ -51,6 +51,18 @@ expect_error "unknown output format" "unknown output format" "$TOOL" project --p
 # One message that lists what the subcommand writes (point listed .csv as valid, then refused x.csv).
 expect_error "point: .txt" "out.txt: unknown output format '.txt': point writes .json, .yml \(.yaml\) or .xml$" \
   "$TOOL" point --point 0,0,2000 --output "$WORK/out.txt"
+# NaN / Inf in an option's numbers: refused like --sigma-p nan. sweep used to write a cell of a NaN x (and of
+# --z inf) with status outside_image, measure called an Inf point "coincident" with another.
+expect_error "sweep: --x nan" "^stereo_uncertainty sweep: --x: 'nan' is not a finite number$" \
+  "$TOOL" sweep --z 2000 --x nan --output "$WORK/out.csv"
+expect_error "sweep: --z inf" "^stereo_uncertainty sweep: --z: 'inf' is not a finite number$" \
+  "$TOOL" sweep --z inf --output "$WORK/out.csv"
+expect_error "sweep: --z range to inf" "^stereo_uncertainty sweep: --z: 'inf' is not a finite number$" \
+  "$TOOL" sweep --z 1000:inf:500 --output "$WORK/out.csv"
+expect_error "measure: an Inf point" "^stereo_uncertainty measure: --points \(point 1\): 'inf' is not a finite number$" \
+  "$TOOL" measure --kind length --points "inf,0,2000;100,0,2000" --output "$WORK/out.json"
+expect_error "point: a NaN point" "^stereo_uncertainty point: --point: 'nan' is not a finite number$" \
+  "$TOOL" point --point nan,0,2000 --output "$WORK/out.json"
 expect_error "malformed calibration file" "malformed.yml" "$TOOL" project --calib "$WORK/malformed.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"
 expect_error "missing calibration file" "nothere.yml" "$TOOL" project --calib "$WORK/nothere.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"
 expect_error "missing node D2" "intr.yml.*D2" "$TOOL" project --calib "$WORK/intr.yml,$WORK/extr.yml" --points "$WORK/points.csv" --output "$WORK/out.csv"

@@ -183,7 +183,8 @@ cv::Vec3d parsePoint(const std::string& text, const std::string& what)
     const std::vector<std::string> parts = split(text, ',');
     if (parts.size() != 3)
         throw UsageError(what + ": '" + text + "' is not x,y,z");
-    return cv::Vec3d(parseNumber(parts[0], what), parseNumber(parts[1], what), parseNumber(parts[2], what));
+    return cv::Vec3d(parseFiniteNumber(parts[0], what), parseFiniteNumber(parts[1], what),
+                     parseFiniteNumber(parts[2], what));
 }
 
 void withProgress(const std::string& label, const std::function<void()>& work)

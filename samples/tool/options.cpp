@@ -103,13 +103,15 @@ double parseNumber(const std::string& text, const std::string& what)
     return v;
 }
 
-double Options::number(const std::string& key) const
+double parseFiniteNumber(const std::string& text, const std::string& what)
 {
-    const double v = parseNumber(str(key), "--" + key);
+    const double v = parseNumber(text, what);
     if (!std::isfinite(v))
-        throw UsageError("--" + key + ": '" + str(key) + "' is not a finite number");
+        throw UsageError(what + ": '" + text + "' is not a finite number");
     return v;
 }
+
+double Options::number(const std::string& key) const { return parseFiniteNumber(str(key), "--" + key); }
 
 long long Options::integer(const std::string& key) const
 {

@@ -54,6 +54,9 @@ private:
 
 //! Parses a number with nothing after it; throws UsageError("<what>: '<text>' is not a number").
 double parseNumber(const std::string& text, const std::string& what);
+/** parseNumber() of a value that must be finite (an option's number, a point, a grid value): NaN and Inf
+are refused, "WHAT: 'TEXT' is not a finite number". */
+double parseFiniteNumber(const std::string& text, const std::string& what);
 
 //! Splits on a separator, keeping empty fields.
 std::vector<std::string> split(const std::string& s, char sep);

@@ -60,7 +60,8 @@ std::vector<double> parseRangeOrList(const std::string& text, const std::string&
     const std::vector<std::string> range = split(text, ':');
     if (range.size() == 3)
     {
-        const double a = parseNumber(range[0], what), b = parseNumber(range[1], what), s = parseNumber(range[2], what);
+        const double a = parseFiniteNumber(range[0], what), b = parseFiniteNumber(range[1], what),
+                     s = parseFiniteNumber(range[2], what);
         if (!(s > 0) || !(b >= a))
             throw UsageError(what + ": '" + text + "' must be start:stop:step with step > 0 and stop >= start");
         // The count as a double first: (b - a) / s may overflow (0:1e300:1e-300), and converting an infinite or
@@ -76,7 +77,7 @@ std::vector<double> parseRangeOrList(const std::string& text, const std::string&
     if (range.size() != 1)
         throw UsageError(what + ": '" + text + "' is neither start:stop:step nor a comma-separated list");
     for (const std::string& v : split(text, ','))
-        out.push_back(parseNumber(v, what));
+        out.push_back(parseFiniteNumber(v, what));
     return out;
 }
 

@@ -24,7 +24,7 @@ stereo_calib sample); for any other model (the prism endoscope) the paper's 10, 
 std::vector<double> workingDepths(const cv::stereo_uncertainty::ImageFormationModel& model);
 
 /** Values of "start:stop:step" (stop included when reached to 1e-9 of a step) or a comma-separated list;
-throws UsageError naming `what`. */
+every value finite; throws UsageError naming `what`. */
 std::vector<double> parseRangeOrList(const std::string& text, const std::string& what);
 
 }  // namespace su_tool

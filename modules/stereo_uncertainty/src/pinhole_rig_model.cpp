@@ -61,6 +61,7 @@ struct View
     bool rational = false;   //!< any of k4 k5 k6 nonzero
     bool tilted = false;     //!< taux or tauy nonzero
     bool nonRadial = false;  //!< any of p1 p2 s1 s2 s3 s4 nonzero
+    bool radialOnly = false; //!< !rational && !tilted && !nonRadial: only k1 k2 k3 (distort() and projectPoint() skip the zero terms)
     bool checkFold = false;  //!< check the fold per point too (det of the Jacobian): nonRadial, or a radial part that may fold
     bool radialMayFold = false;  //!< the radial part may fold (radialFoldR2())
     double foldR2 = 0;       //!< r^2 (undistorted, normalized) where the radial distortion folds; +inf if never
@@ -93,6 +94,23 @@ inline void distort(const View& V, double x, double y, DistTerms& d, Matx22d* J)
     d.a2 = d.r2 + 2 * x * x;
     d.a3 = d.r2 + 2 * y * y;
     d.cdist = 1 + k[0] * d.r2 + k[1] * d.r4 + k[4] * d.r6;
+    if (V.radialOnly)
+    {
+        // The general formulas below with k4..k6 = p1 = p2 = s1..s4 = 0: the same values (x cdist / 1 + 0 is
+        // x cdist, dg = (dcdist - g 0) / 1 is dcdist; only the sign of an exact zero may differ).
+        d.icdist2 = 1.;
+        d.g = d.cdist;
+        d.xd0 = x * d.cdist;
+        d.yd0 = y * d.cdist;
+        if (J)
+        {
+            const double dg = k[0] + 2 * k[1] * d.r2 + 3 * k[4] * d.r4;
+            (*J)(0, 0) = d.g + 2 * x * x * dg;
+            (*J)(0, 1) = (*J)(1, 0) = 2 * x * y * dg;
+            (*J)(1, 1) = d.g + 2 * y * y * dg;
+        }
+        return;
+    }
     d.icdist2 = V.rational ? 1. / (1 + k[5] * d.r2 + k[6] * d.r4 + k[7] * d.r6) : 1.;
     d.xd0 = x * d.cdist * d.icdist2 + k[2] * d.a1 + k[3] * d.a2 + k[8] * d.r2 + k[9] * d.r4;
     d.yd0 = y * d.cdist * d.icdist2 + k[2] * d.a3 + k[3] * d.a1 + k[10] * d.r2 + k[11] * d.r4;
@@ -149,6 +167,40 @@ inline int normalizedPoint(const View& V, const Vec3d& X, double& iz, double& x,
         return STATUS_BEHIND_VIEW;  // x/z overflowed: the point is (numerically) in the plane z = 0
     if (!(r2 < V.foldR2))
         return STATUS_DISTORTION_FOLD;  // beyond the radius where the radial distortion folds over
+    return STATUS_OK;
+}
+
+/** projectPoint() without d/dk for a radialOnly view: the general path's arithmetic without the tilt (the identity,
+Ja Jt = Ja) and without the zero terms of the distortion, the same operations in the same order otherwise, so the
+same pixel and d/dX (test_models_pinhole.cpp compares the two paths bit for bit, and this one with
+cv::projectPoints and central differences). d/dX = (Ja Jd) Jproj R, Ja = [fx skew; 0 fy],
+Jproj = [iz 0 -x iz; 0 iz -y iz]. */
+inline int projectRadial(const View& V, const Vec3d& X, Vec2d& imagePoint, Matx23d* dPoint)
+{
+    const ViewParams& p = V.p;
+    double iz = 0, x = 0, y = 0;
+    const int st = normalizedPoint(V, X, iz, x, y);
+    if (st != STATUS_OK)
+        return st;
+    DistTerms d;
+    Matx22d Jd;
+    distort(V, x, y, d, dPoint || V.checkFold ? &Jd : 0);
+    if (V.checkFold && !(Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0) > 0))
+        return STATUS_DISTORTION_FOLD;
+    imagePoint[0] = d.xd0 * p.fx + p.skew * d.yd0 + p.cx;
+    imagePoint[1] = d.yd0 * p.fy + p.cy;
+    if (!(std::isfinite(imagePoint[0]) && std::isfinite(imagePoint[1])))
+        return STATUS_BEHIND_VIEW;
+    if (!dPoint)
+        return STATUS_OK;
+    const double m00 = p.fx * Jd(0, 0) + p.skew * Jd(1, 0), m01 = p.fx * Jd(0, 1) + p.skew * Jd(1, 1);
+    const double m10 = p.fy * Jd(1, 0), m11 = p.fy * Jd(1, 1);
+    const double px = -x * iz, py = -y * iz;
+    const double c[2][3] = {{m00 * iz, m01 * iz, m00 * px + m01 * py}, {m10 * iz, m11 * iz, m10 * px + m11 * py}};
+    const Matx33d& R = V.R;
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 3; ++j)
+            (*dPoint)(i, j) = c[i][0] * R(0, j) + c[i][1] * R(1, j) + c[i][2] * R(2, j);
     return STATUS_OK;
 }
 
@@ -419,6 +471,7 @@ void deriveDistortion(const ViewParams& p, View& V, bool radial = true, bool til
     if (radial)
         V.foldR2 = radialFoldR2(p.k, V.foldRd, V.radialMayFold);
     V.checkFold = V.nonRadial || V.radialMayFold;
+    V.radialOnly = !V.rational && !V.tilted && !V.nonRadial;
     if (tilt)
         tiltMatrices(p.k[12], p.k[13], V.tilt, V.dTiltX, V.dTiltY, V.invTilt);
 }
@@ -681,6 +734,8 @@ public:
     int projectPoint(int view, const Vec3d& X, Vec2d& imagePoint, Matx23d* dPoint, double* dParams) const CV_OVERRIDE
     {
         const View& V = viewAt(view);
+        if (V.radialOnly && !dParams)
+            return projectRadial(V, X, imagePoint, dPoint);
         const ViewParams& p = V.p;
         double iz = 0, x = 0, y = 0;
         const int st = normalizedPoint(V, X, iz, x, y);

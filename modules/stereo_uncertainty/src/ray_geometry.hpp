@@ -43,9 +43,17 @@ public:
     bool solve(Vec3d& x) const
     {
         // The largest eigenvalue is at most the trace: smallest > 1e-12 tr decides without it (no acos / cos,
-        // a tenth of an unscented transform's time), the same decision as the test against the largest.
+        // a tenth of an unscented transform's time), the same decision as the test against the largest. And
+        // smallestEigenvalue() never returns less than its first Newton iterate det / m2 (its iterates only
+        // increase): where that passes already, the test passes without the iteration.
+        const double tr = trace(A_), m2 = principalMinorSum(A_);
+        if (m2 > 0 && determinant(A_) / m2 > 1e-12 * tr)
+        {
+            x = A_.solve(b_, DECOMP_CHOLESKY);
+            return true;
+        }
         const double smallest = smallestEigenvalue(A_);
-        if (!(smallest > 1e-12 * trace(A_)))
+        if (!(smallest > 1e-12 * tr))
         {
             double largest, s;
             extremeEigenvalues(A_, largest, s);
@@ -83,8 +91,7 @@ public:
     static double smallestEigenvalue(const Matx33d& A)
     {
         const double tr = trace(A);
-        const double m2 = A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) + A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0) +
-                          A(1, 1) * A(2, 2) - A(1, 2) * A(2, 1);
+        const double m2 = principalMinorSum(A);
         const double det = determinant(A);
         double l = 0;
         for (int it = 0; it < 6; ++it)
@@ -98,6 +105,13 @@ public:
             l = next;
         }
         return l;
+    }
+
+    //! The sum of the 2x2 principal minors of A (the coefficient m2 of its characteristic polynomial).
+    static double principalMinorSum(const Matx33d& A)
+    {
+        return A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) + A(0, 0) * A(2, 2) - A(0, 2) * A(2, 0) + A(1, 1) * A(2, 2) -
+               A(1, 2) * A(2, 1);
     }
 
 private:

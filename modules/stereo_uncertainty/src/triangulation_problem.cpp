@@ -108,6 +108,34 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
     return true;
 }
 
+bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, double A[6], Vec3d& g, double& c) const
+{
+    CV_DbgAssert(diagonalReprojection());
+    const int n = numViews_, ld = 2 * n + 1;
+    const double* w = whiten_.ptr<double>();
+    double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, g0 = 0, g1 = 0, g2 = 0, cc = 0;
+    for (int i = 0; i < n; ++i)
+    {
+        Vec2d proj;
+        Matx23d dy;
+        if (model_->projectPoint(i, x, proj, &dy) != STATUS_OK)
+            return false;
+        for (int a = 0; a < 2; ++a)
+        {
+            const double wa = w[(2 * i + a) * ld], ra = wa * (proj[a] - p_[2 * i + a]);
+            const double j0 = wa * dy(a, 0), j1 = wa * dy(a, 1), j2 = wa * dy(a, 2);
+            a00 += j0 * j0; a01 += j0 * j1; a02 += j0 * j2;
+            a11 += j1 * j1; a12 += j1 * j2; a22 += j2 * j2;
+            g0 += j0 * ra; g1 += j1 * ra; g2 += j2 * ra;
+            cc += ra * ra;
+        }
+    }
+    A[0] = a00; A[1] = a01; A[2] = a02; A[3] = a11; A[4] = a12; A[5] = a22;
+    g = Vec3d(g0, g1, g2);
+    c = cc;
+    return true;
+}
+
 void TriangulationProblem::whiten(const double* e, const double* Je, double* r, double* Rx) const
 {
     const int n2 = 2 * numViews_;

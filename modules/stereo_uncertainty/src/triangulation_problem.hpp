@@ -113,6 +113,14 @@ public:
     //! The same into caller buffers: r (2N values), Rx (2N x 3 row-major, or null). No allocation.
     bool residual(const Vec3d& x, double* r, double* Rx) const;
 
+    /** For the reprojection cost with a diagonal W (independent image coordinates) only, see
+    diagonalReprojection(): A = Rx^T Rx (upper triangle a00 a01 a02 a11 a12 a22), g = Rx^T r and c = |r|^2 at x in one
+    pass over the views, without residual()'s buffers: the same products and sums in the same order as
+    residual() and their accumulation row by row, so the same values. False where the cost is undefined. */
+    bool diagonalReprojectionNormalEquations(const Vec3d& x, double A[6], Vec3d& g, double& c) const;
+    //! Whether diagonalReprojectionNormalEquations() applies.
+    bool diagonalReprojection() const { return cost_ == COST_REPROJECTION && diagonalWhitener_; }
+
     /** The residual r and Rx as residual() and, in closed form, H = dPhi/dx = Rx^T Rx + sum_a r_a d2r_a/dx2 of
     Phi = Rx^T r (half the gradient of |r|^2): with w = W^T r,
      - reprojection: sum_b w_b d2p^_b/dx2, from a model that implements ProjectionHessian;

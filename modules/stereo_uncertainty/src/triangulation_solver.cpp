@@ -9,6 +9,14 @@ namespace detail {
 
 bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
 {
+    if (problem.diagonalReprojection())
+    {
+        double a[6];
+        if (!problem.diagonalReprojectionNormalEquations(x, a, eq.g, eq.cost))
+            return false;
+        eq.A = Matx33d(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5]);
+        return std::isfinite(eq.cost);
+    }
     const int n2 = 2 * problem.numViews();
     AutoBuffer<double, 4 * 2 * kFixedSolverStackViews> buf(4 * n2);
     double *r = buf.data(), *J = r + n2;

@@ -283,6 +283,67 @@ TEST(StereoUncertainty_PinholeRigModel, projectJacobiansAtIdentityPoseMatchFinit
         }
 }
 
+TEST(StereoUncertainty_PinholeRigModel, radialOnlyProjectionPathEqualsGeneralPathAndProjectPoints)
+{
+    // A view whose only non-zero distortion coefficients are k1 k2 k3 (no tilt, no rational, tangential or thin-prism
+    // term) projects without d/dk through its own path (projectRadial), with d/dk through the general one: the two
+    // give the same pixel and d/dX bit for bit, and both agree with cv::projectPoints (d/dX = d/dt R, since the
+    // camera-frame point is R X + t; at zero skew, which projectPoints ignores) and with central differences. With
+    // a skew too, and for a radial distortion that may fold (k1 < 0: the fold check of the Jacobian's determinant
+    // runs).
+    RNG rng(20261222);
+    for (int n : {0, 4, 5, 8, 12, 14})
+        for (const double skew : {0.0, 0.7})
+        {
+            ViewSpec v1 = randomView(rng, n, skew);
+            for (int j = 0; j < n; ++j)
+                if (j != 0 && j != 1 && j != 4)
+                    v1.D.at<double>(j) = 0;
+            if (n > 0 && skew != 0)
+                v1.D.at<double>(0) = -std::abs(v1.D.at<double>(0));
+            const Ptr<PinholeRigModel> rig = makeRig({randomView(rng, 5), v1});
+            const std::vector<Point3d> X = pointsInFront(v1, rng, 30);
+            std::vector<Point2d> ref;
+            Mat jac;  // 2N x (rvec 3, tvec 3, ...)
+            projectPoints(X, v1.rvec, v1.tvec, v1.A, v1.D, ref, jac);
+            Matx33d R;
+            Rodrigues(v1.rvec, R);
+            for (size_t i = 0; i < X.size(); ++i)
+            {
+                const Vec3d Xi(X[i].x, X[i].y, X[i].z);
+                Vec2d fast, general;
+                Matx23d jFast, jGeneral;
+                std::vector<double> dK(2 * rig->numParams());
+                ASSERT_EQ(rig->projectPoint(1, Xi, fast, &jFast), STATUS_OK);
+                ASSERT_EQ(rig->projectPoint(1, Xi, general, &jGeneral, dK.data()), STATUS_OK);
+                for (int a = 0; a < 2; ++a)
+                {
+                    EXPECT_EQ(fast[a], general[a]) << n << " coefficients, point " << i;
+                    for (int b = 0; b < 3; ++b)
+                        EXPECT_EQ(jFast(a, b), jGeneral(a, b)) << n << " coefficients, point " << i;
+                }
+                Vec2d noJacobian;
+                ASSERT_EQ(rig->projectPoint(1, Xi, noJacobian), STATUS_OK);
+                EXPECT_EQ(noJacobian, fast);
+                if (skew == 0)  // cv::projectPoints ignores the skew
+                {
+                    EXPECT_LE(cv::norm(fast - Vec2d(ref[i].x, ref[i].y)), kProjectTolPx) << n << " coefficients";
+                    const Mat dt = jac.rowRange(2 * (int)i, 2 * (int)i + 2).colRange(3, 6);
+                    EXPECT_TRUE(su_test::jacobianNear(toMat(jFast), dt * Mat(R), kAnalyticJacobianRelTol)) << n << " coefficients";
+                }
+                const Mat numX = su_test::numericJacobian(
+                    [&](const Mat& x, Mat& y) {
+                        Vec2d p;
+                        const bool ok = rig->projectPoint(1, Vec3d(x.at<double>(0), x.at<double>(1), x.at<double>(2)), p) == STATUS_OK;
+                        y = Mat(p, true);
+                        return ok;
+                    },
+                    Mat(Xi, true));
+                EXPECT_TRUE(su_test::jacobianNear(toMat(jFast), numX, kFdRelTol)) << n << " coefficients";
+            }
+        }
+}
+
 TEST(StereoUncertainty_PinholeRigModel, skewEntersAsSkewTimesYd)
 {
     // u = fx xd + skew yd + cx: the pixel with skew is the pixel without it, shifted by skew (v - cy) / fy.

@@ -37,9 +37,33 @@ bool costGradient(const ImageFormationModel& model, int cost, const Mat& W, cons
     return tp.init(model, cost, W, p) == STATUS_OK && costGradient(tp, x, phi);
 }
 
-//! out = s Rx^T X: Rx 2N x 3 (row-major values), X 2N x c (row stride ldx); out 3 x c (row-major, zeroed here).
-void transposedProduct(const double* Rx, int n2, const double* X, size_t ldx, int c, double s, double* out)
+/* The small kernels below take their sizes at run time; each also has instantiations with the sizes of two views
+(2N = 4) fixed at compile time, which the compiler unrolls: the same operations in the same order, so the same
+values (a point's kernels are most of a linearization's own time at these sizes). kDyn: the size at run time. */
+const int kDyn = 0;
+
+template <int kN2, int kC>
+void transposedProductT(const double* Rx, int n2_, const double* X, size_t ldx, int c_, double s, double* out)
 {
+    const int n2 = kN2 ? kN2 : n2_, c = kC ? kC : c_;
+    if constexpr (kN2 && kC)
+    {
+        // The same sums in registers (out may not alias X): each entry in the same order.
+        double acc[3][kC ? kC : 1] = {};
+        for (int a = 0; a < n2; ++a)
+        {
+            const double* x = X + ldx * a;
+            for (int b = 0; b < 3; ++b)
+            {
+                const double rab = s * Rx[3 * a + b];
+                for (int k = 0; k < c; ++k)
+                    acc[b][k] += rab * x[k];
+            }
+        }
+        for (int b = 0; b < 3; ++b)
+            std::copy(acc[b], acc[b] + c, out + c * b);
+        return;
+    }
     std::fill(out, out + 3 * c, 0.0);
     for (int a = 0; a < n2; ++a)
     {
@@ -54,6 +78,17 @@ void transposedProduct(const double* Rx, int n2, const double* X, size_t ldx, in
     }
 }
 
+//! out = s Rx^T X: Rx 2N x 3 (row-major values), X 2N x c (row stride ldx); out 3 x c (row-major, zeroed here).
+void transposedProduct(const double* Rx, int n2, const double* X, size_t ldx, int c, double s, double* out)
+{
+    if (n2 == 4 && c == 4)
+        transposedProductT<4, 4>(Rx, n2, X, ldx, c, s, out);
+    else if (n2 == 4 && c == 3)
+        transposedProductT<4, 3>(Rx, n2, X, ldx, c, s, out);
+    else
+        transposedProductT<kDyn, kDyn>(Rx, n2, X, ldx, c, s, out);
+}
+
 //! The same into a new 3 x X.cols Mat.
 Mat transposedProduct(const double* Rx, const Mat& X, double s)
 {
@@ -63,15 +98,25 @@ Mat transposedProduct(const double* Rx, const Mat& X, double s)
     return out;
 }
 
-//! dst = -Hinv X for X 3 x c (row-major), into dst (3 x c, row stride ldd).
-void minusSolved(const Matx33d& Hinv, const double* X, int c, double* dst, size_t ldd)
+template <int kC>
+void minusSolvedT(const Matx33d& Hinv, const double* X, int c_, double* dst, size_t ldd)
 {
+    const int c = kC ? kC : c_;
     for (int a = 0; a < 3; ++a)
     {
         double* d = dst + ldd * a;
         for (int k = 0; k < c; ++k)
             d[k] = -(Hinv(a, 0) * X[k] + Hinv(a, 1) * X[c + k] + Hinv(a, 2) * X[2 * c + k]);
     }
+}
+
+//! dst = -Hinv X for X 3 x c (row-major), into dst (3 x c, row stride ldd).
+void minusSolved(const Matx33d& Hinv, const double* X, int c, double* dst, size_t ldd)
+{
+    if (c == 4)
+        minusSolvedT<4>(Hinv, X, c, dst, ldd);
+    else
+        minusSolvedT<kDyn>(Hinv, X, c, dst, ldd);
 }
 
 /** H^-1 of the Hessian of the cost at an estimate, or a #Status: H must be positive definite (else x^ is no
@@ -307,9 +352,30 @@ int evaluateWithJacobian(const PointFunction& g, const Mat& y, Mat& value, Mat& 
 /** C = A B (A ar x ac, B ac x bc; row strides lda, ldb, ldc) for the propagator's small matrices (a few rows:
 the per-call overhead of cv::gemm and of MatExpr is most of their time there); the same sums as A * B, in the
 same order, skipping A's zeros (A is block-diagonal for several points). */
-void productInto(const double* A, size_t lda, int ar, int ac, const double* B, size_t ldb, int bc, double* C,
-                 size_t ldc)
+template <int kAc, int kBc>
+void productIntoT(const double* A, size_t lda, int ar, int ac_, const double* B, size_t ldb, int bc_, double* C,
+                  size_t ldc)
 {
+    const int ac = kAc ? kAc : ac_, bc = kBc ? kBc : bc_;
+    if constexpr (kAc && kBc)
+    {
+        // The same sums in registers (C aliases neither A nor B): each entry in the same order.
+        for (int i = 0; i < ar; ++i)
+        {
+            const double* a = A + lda * i;
+            double acc[kBc ? kBc : 1] = {};
+            for (int k = 0; k < ac; ++k)
+            {
+                if (a[k] == 0)
+                    continue;
+                const double* b = B + ldb * k;
+                for (int j = 0; j < bc; ++j)
+                    acc[j] += a[k] * b[j];
+            }
+            std::copy(acc, acc + bc, C + ldc * i);
+        }
+        return;
+    }
     for (int i = 0; i < ar; ++i)
     {
         const double* a = A + lda * i;
@@ -326,11 +392,24 @@ void productInto(const double* A, size_t lda, int ar, int ac, const double* B, s
     }
 }
 
-/** C = A S A^T (ar x ar, row stride ldc), symmetrized: 0.5 (C + C^T) of C = (A S) A^T; T is ar x ac scratch. */
-void sandwichInto(const double* A, size_t lda, int ar, int ac, const double* S, size_t lds, double* T, double* C,
-                  size_t ldc)
+void productInto(const double* A, size_t lda, int ar, int ac, const double* B, size_t ldb, int bc, double* C,
+                 size_t ldc)
 {
-    productInto(A, lda, ar, ac, S, lds, ac, T, ac);
+    if (ac == 4 && bc == 4)
+        productIntoT<4, 4>(A, lda, ar, ac, B, ldb, bc, C, ldc);
+    else if (ac == 4 && bc == 1)
+        productIntoT<4, 1>(A, lda, ar, ac, B, ldb, bc, C, ldc);
+    else
+        productIntoT<kDyn, kDyn>(A, lda, ar, ac, B, ldb, bc, C, ldc);
+}
+
+/** C = A S A^T (ar x ar, row stride ldc), symmetrized: 0.5 (C + C^T) of C = (A S) A^T; T is ar x ac scratch. */
+template <int kAc>
+void sandwichIntoT(const double* A, size_t lda, int ar, int ac_, const double* S, size_t lds, double* T, double* C,
+                   size_t ldc)
+{
+    const int ac = kAc ? kAc : ac_;
+    productIntoT<kAc, kAc>(A, lda, ar, ac, S, lds, ac, T, ac);
     for (int i = 0; i < ar; ++i)
         for (int j = 0; j < ar; ++j)
         {
@@ -343,6 +422,15 @@ void sandwichInto(const double* A, size_t lda, int ar, int ac, const double* S, 
     for (int i = 0; i < ar; ++i)
         for (int j = 0; j < i; ++j)
             C[ldc * i + j] = C[ldc * j + i] = 0.5 * (C[ldc * i + j] + C[ldc * j + i]);
+}
+
+void sandwichInto(const double* A, size_t lda, int ar, int ac, const double* S, size_t lds, double* T, double* C,
+                  size_t ldc)
+{
+    if (ac == 4)
+        sandwichIntoT<4>(A, lda, ar, ac, S, lds, T, C, ldc);
+    else
+        sandwichIntoT<kDyn>(A, lda, ar, ac, S, lds, T, C, ldc);
 }
 
 Mat product(const Mat& A, const Mat& B)

@@ -175,20 +175,40 @@ Ja Jt = Ja) and without the zero terms of the distortion, the same operations in
 same pixel and d/dX (test_models_pinhole.cpp compares the two paths bit for bit, and this one with
 cv::projectPoints and central differences). d/dX = (Ja Jd) Jproj R, Ja = [fx skew; 0 fy],
 Jproj = [iz 0 -x iz; 0 iz -y iz]. */
+inline int radialPixel(const View& V, double iz, double x, double y, double xd0, double yd0, const Matx22d& Jd,
+                       Vec2d& imagePoint, Matx23d* dPoint);
+
 inline int projectRadial(const View& V, const Vec3d& X, Vec2d& imagePoint, Matx23d* dPoint)
 {
-    const ViewParams& p = V.p;
     double iz = 0, x = 0, y = 0;
     const int st = normalizedPoint(V, X, iz, x, y);
     if (st != STATUS_OK)
         return st;
-    DistTerms d;
+    // distort() for a radialOnly view, written out without the terms that are not needed here.
+    const double* k = V.p.k;
+    const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+    const double g = 1 + k[0] * r2 + k[1] * r4 + k[4] * r6;
     Matx22d Jd;
-    distort(V, x, y, d, dPoint || V.checkFold ? &Jd : 0);
+    if (dPoint || V.checkFold)
+    {
+        const double dg = k[0] + 2 * k[1] * r2 + 3 * k[4] * r4;
+        Jd(0, 0) = g + 2 * x * x * dg;
+        Jd(0, 1) = Jd(1, 0) = 2 * x * y * dg;
+        Jd(1, 1) = g + 2 * y * y * dg;
+    }
+    return radialPixel(V, iz, x, y, x * g, y * g, Jd, imagePoint, dPoint);
+}
+
+/** The rest of projectRadial() from the normalized point (x, y), iz, the distorted point and its Jacobian Jd (read
+only for dPoint or a fold check). */
+inline int radialPixel(const View& V, double iz, double x, double y, double xd0, double yd0, const Matx22d& Jd,
+                       Vec2d& imagePoint, Matx23d* dPoint)
+{
+    const ViewParams& p = V.p;
     if (V.checkFold && !(Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0) > 0))
         return STATUS_DISTORTION_FOLD;
-    imagePoint[0] = d.xd0 * p.fx + p.skew * d.yd0 + p.cx;
-    imagePoint[1] = d.yd0 * p.fy + p.cy;
+    imagePoint[0] = xd0 * p.fx + p.skew * yd0 + p.cx;
+    imagePoint[1] = yd0 * p.fy + p.cy;
     if (!(std::isfinite(imagePoint[0]) && std::isfinite(imagePoint[1])))
         return STATUS_BEHIND_VIEW;
     if (!dPoint)
@@ -213,6 +233,18 @@ inline void distortionHessian(const View& V, const DistTerms& d, Matx22d H[2])
     const double* k = V.p.k;
     const double s = d.r2, g = d.g, inv = d.icdist2;
     const double dN = k[0] + 2 * k[1] * s + 3 * k[4] * s * s, ddN = 2 * k[1] + 6 * k[4] * s;
+    if (V.radialOnly)
+    {
+        // The general formulas below with D = 1 and no tangential or thin-prism terms (which add zeros): g' = N',
+        // g'' = N'', the same values.
+        const double a[2] = {d.x, d.y}, si[2] = {2 * d.x, 2 * d.y};
+        for (int c = 0; c < 2; ++c)
+            for (int i = 0; i < 2; ++i)
+                for (int j = 0; j < 2; ++j)
+                    H[c](i, j) = dN * ((c == i ? si[j] : 0.) + (c == j ? si[i] : 0.)) +
+                                 a[c] * (ddN * si[i] * si[j] + (i == j ? 2 * dN : 0.));
+        return;
+    }
     const double dD = k[5] + 2 * k[6] * s + 3 * k[7] * s * s, ddD = 2 * k[6] + 6 * k[7] * s;
     const double g1 = (dN - g * dD) * inv, g2 = (ddN - 2 * g1 * dD - g * ddD) * inv;
     const double a[2] = {d.x, d.y}, si[2] = {2 * d.x, 2 * d.y};
@@ -608,6 +640,50 @@ ViewParams readView(const FileNode& v, const String& name)
     return p;
 }
 
+/** The Hessian of projectPointHessian() from the normalized point (x, y), iz = 1 / z, the distortion terms d and
+their Jacobian Jd there (see projectPointHessian()). */
+int weightedHessian(const View& V, double iz, double x, double y, const DistTerms& d, const Matx22d& Jd, const Vec2d& w,
+                    Matx33d& hessian)
+{
+    const ViewParams& p = V.p;
+    const Vec2d wa(p.fx * w[0], p.skew * w[0] + p.fy * w[1]);  // Ja^T w
+    Matx22d HD[2];
+    distortionHessian(V, d, HD);
+    Vec2d wt = wa;
+    Matx22d Ha = Matx22d::zeros();
+    if (V.tilted)
+    {
+        Vec3d q;
+        Matx22d Jt, Ht[2];
+        applyHomography(V.tilt, d.xd0, d.yd0, q, &Jt);
+        if (!(q[2] > 0))
+            return STATUS_DISTORTION_FOLD;
+        homographyHessian(V.tilt, q, Ht);
+        wt = Jt.t() * wa;
+        Ha = Jd.t() * (wa[0] * Ht[0] + wa[1] * Ht[1]) * Jd;
+    }
+    Ha += wt[0] * HD[0] + wt[1] * HD[1];
+    const Vec2d g = Jd.t() * wt;
+    const double a = Ha(0, 0), b = 0.5 * (Ha(0, 1) + Ha(1, 0)), c = Ha(1, 1), iz2 = iz * iz;
+    const double h02 = -(a * x + b * y) - g[0], h12 = -(b * x + c * y) - g[1];
+    const double h22 = a * x * x + 2 * b * x * y + c * y * y + 2 * (x * g[0] + y * g[1]);
+    const Matx33d Hc(a * iz2, b * iz2, h02 * iz2, b * iz2, c * iz2, h12 * iz2, h02 * iz2, h12 * iz2, h22 * iz2);
+    hessian = V.R.t() * Hc * V.R;
+    return STATUS_OK;
+}
+
+//! r = c .* (proj - observed) and Rx = diag(c) dy, as TriangulationProblem::residual() forms them.
+inline void whitenedResidual(const Vec2d& proj, const Matx23d& dy, const Vec2d& observed, const Vec2d& c, Vec2d& r,
+                             Matx23d& Rx)
+{
+    for (int a = 0; a < 2; ++a)
+    {
+        r[a] = c[a] * (proj[a] - observed[a]);
+        for (int b = 0; b < 3; ++b)
+            Rx(a, b) = c[a] * dy(a, b);
+    }
+}
+
 // ---- the model -----------------------------------------------------------------------------------------------
 
 class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel, public detail::InPlaceParams,
@@ -819,7 +895,6 @@ public:
     int projectPointHessian(int view, const Vec3d& X, const Vec2d& w, Matx33d& hessian) const CV_OVERRIDE
     {
         const View& V = viewAt(view);
-        const ViewParams& p = V.p;
         double iz = 0, x = 0, y = 0;
         const int st = normalizedPoint(V, X, iz, x, y);
         if (st != STATUS_OK)
@@ -829,30 +904,37 @@ public:
         distort(V, x, y, d, &Jd);
         if (V.checkFold && !(Jd(0, 0) * Jd(1, 1) - Jd(0, 1) * Jd(1, 0) > 0))
             return STATUS_DISTORTION_FOLD;
-        const Vec2d wa(p.fx * w[0], p.skew * w[0] + p.fy * w[1]);  // Ja^T w
-        Matx22d HD[2];
-        distortionHessian(V, d, HD);
-        Vec2d wt = wa;
-        Matx22d Ha = Matx22d::zeros();
-        if (V.tilted)
+        return weightedHessian(V, iz, x, y, d, Jd, w, hessian);
+    }
+
+    /** A radialOnly view shares the normalized point and the distortion terms between the projection and its
+    Hessian (projectRadial()'s and projectPointHessian()'s arithmetic, so the same values); another view calls
+    the two. */
+    int projectPointWithHessian(int view, const Vec3d& X, const Vec2d& observed, const Vec2d& c, Vec2d& r,
+                                Matx23d& Rx, Matx33d& hessian) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        Vec2d proj;
+        Matx23d dy;
+        if (!V.radialOnly)
         {
-            Vec3d q;
-            Matx22d Jt, Ht[2];
-            applyHomography(V.tilt, d.xd0, d.yd0, q, &Jt);
-            if (!(q[2] > 0))
-                return STATUS_DISTORTION_FOLD;
-            homographyHessian(V.tilt, q, Ht);
-            wt = Jt.t() * wa;
-            Ha = Jd.t() * (wa[0] * Ht[0] + wa[1] * Ht[1]) * Jd;
+            const int st = projectPoint(view, X, proj, &dy, 0);
+            if (st != STATUS_OK)
+                return st;
+            whitenedResidual(proj, dy, observed, c, r, Rx);
+            return projectPointHessian(view, X, Vec2d(c[0] * r[0], c[1] * r[1]), hessian);
         }
-        Ha += wt[0] * HD[0] + wt[1] * HD[1];
-        const Vec2d g = Jd.t() * wt;
-        const double a = Ha(0, 0), b = 0.5 * (Ha(0, 1) + Ha(1, 0)), c = Ha(1, 1), iz2 = iz * iz;
-        const double h02 = -(a * x + b * y) - g[0], h12 = -(b * x + c * y) - g[1];
-        const double h22 = a * x * x + 2 * b * x * y + c * y * y + 2 * (x * g[0] + y * g[1]);
-        const Matx33d Hc(a * iz2, b * iz2, h02 * iz2, b * iz2, c * iz2, h12 * iz2, h02 * iz2, h12 * iz2, h22 * iz2);
-        hessian = V.R.t() * Hc * V.R;
-        return STATUS_OK;
+        double iz = 0, x = 0, y = 0;
+        int st = normalizedPoint(V, X, iz, x, y);
+        if (st != STATUS_OK)
+            return st;
+        DistTerms d;
+        Matx22d Jd;
+        distort(V, x, y, d, &Jd);
+        if ((st = radialPixel(V, iz, x, y, d.xd0, d.yd0, Jd, proj, &dy)) != STATUS_OK)
+            return st;
+        whitenedResidual(proj, dy, observed, c, r, Rx);
+        return weightedHessian(V, iz, x, y, d, Jd, Vec2d(c[0] * r[0], c[1] * r[1]), hessian);
     }
 
     int backprojectPoint(int view, const Vec2d& imagePoint, Ray& ray, Matx<double, 6, 2>* dImage,

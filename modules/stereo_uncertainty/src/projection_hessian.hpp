@@ -21,6 +21,13 @@ public:
     /** The Hessian d2 (w^T p(X)) / dX2 (3x3, symmetric, world frame) of the weighted sum of the two
     coordinates of p(X) = projectPoint(view, X), by the point; projectPoint()'s status. */
     virtual int projectPointHessian(int view, const Vec3d& X, const Vec2d& w, Matx33d& hessian) const = 0;
+
+    /** One view's term of the reprojection cost with a diagonal whitener diag(c) (TriangulationProblem::hessian()):
+    the whitened residual r = c .* (p(X) - observed), Rx = diag(c) dp/dX and the Hessian of w^T p(X) with
+    w = c .* r, the same values as projectPoint() and projectPointHessian() and those products, in one call (which
+    may share their work); projectPoint()'s status, then projectPointHessian()'s. */
+    virtual int projectPointWithHessian(int view, const Vec3d& X, const Vec2d& observed, const Vec2d& c, Vec2d& r,
+                                        Matx23d& Rx, Matx33d& hessian) const = 0;
 };
 
 }  // namespace detail

@@ -14,7 +14,7 @@ int TriangulationProblem::init(const ImageFormationModel& model, int cost, const
     CV_DbgAssert(backproject || cost == COST_REPROJECTION);
     model_ = &model;
     cost_ = cost;
-    whiten_ = whiten;
+    whiten_ = &whiten;
     p_ = p;
     diagonalWhitener_ = true;  // W is lower triangular: diagonal when its strict lower part is zero
     for (int a = 1; a < whiten.rows && diagonalWhitener_; ++a)
@@ -112,7 +112,7 @@ bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, d
 {
     CV_DbgAssert(diagonalReprojection());
     const int n = numViews_, ld = 2 * n + 1;
-    const double* w = whiten_.ptr<double>();
+    const double* w = whiten_->ptr<double>();
     double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, g0 = 0, g1 = 0, g2 = 0, cc = 0;
     for (int i = 0; i < n; ++i)
     {
@@ -141,7 +141,7 @@ void TriangulationProblem::whiten(const double* e, const double* Je, double* r, 
     const int n2 = 2 * numViews_;
     if (diagonalWhitener_)
     {
-        const double* w = whiten_.ptr<double>();
+        const double* w = whiten_->ptr<double>();
         for (int a = 0; a < n2; ++a)
         {
             const double wa = w[a * (n2 + 1)];
@@ -154,7 +154,7 @@ void TriangulationProblem::whiten(const double* e, const double* Je, double* r, 
     }
     for (int a = 0; a < n2; ++a)
     {
-        const double* w = whiten_.ptr<double>(a);
+        const double* w = whiten_->ptr<double>(a);
         double acc = 0, j0 = 0, j1 = 0, j2 = 0;
         for (int b = 0; b <= a; ++b)
         {
@@ -183,6 +183,28 @@ int TriangulationProblem::hessian(const Vec3d& x, const ProjectionHessian* secon
     if (cost_ == COST_REPROJECTION && !second)
         return -1;
     CV_DbgAssert(cost_ != COST_REPROJECTION || dynamic_cast<const ProjectionHessian*>(model_) == second);
+    if (diagonalReprojection())
+    {
+        // Each view's residual, its Jacobian and the Hessian of its projection weighted by w = W^T r = diag(W) .* r
+        // in one call: the values of the general path below.
+        const double* W = whiten_->ptr<double>();
+        Matx33d S = Matx33d::zeros();
+        for (int i = 0; i < n; ++i)
+        {
+            const Vec2d c(W[2 * i * (n2 + 1)], W[(2 * i + 1) * (n2 + 1)]);
+            Vec2d ri;
+            Matx23d Ri;
+            Matx33d Hi;
+            if (second->projectPointWithHessian(i, x, Vec2d(p_[2 * i], p_[2 * i + 1]), c, ri, Ri, Hi) != STATUS_OK)
+                return 0;
+            r[2 * i] = ri[0];
+            r[2 * i + 1] = ri[1];
+            std::copy(Ri.val, Ri.val + 6, Rx + 6 * i);
+            S += Hi;
+        }
+        gaussNewtonPlusSecondOrder(Rx, S, H);
+        return 1;
+    }
     if (!residual(x, r, Rx))
         return 0;
     // w = W^T r (W lower triangular): the weights of the unwhitened residual's second derivatives.
@@ -190,10 +212,10 @@ int TriangulationProblem::hessian(const Vec3d& x, const ProjectionHessian* secon
     double* w = wbuf.data();
     for (int b = 0; b < n2; ++b)
     {
-        double acc = whiten_.at<double>(b, b) * r[b];
+        double acc = whiten_->at<double>(b, b) * r[b];
         if (!diagonalWhitener_)
             for (int a = b + 1; a < n2; ++a)
-                acc += whiten_.at<double>(a, b) * r[a];
+                acc += whiten_->at<double>(a, b) * r[a];
         w[b] = acc;
     }
     Matx33d S = Matx33d::zeros();
@@ -219,6 +241,13 @@ int TriangulationProblem::hessian(const Vec3d& x, const ProjectionHessian* secon
         const Vec3d u = D.t() * ((Minv * ray.Q).t() * wi);
         S -= u * ray.v.t() + ray.v * u.t();
     }
+    gaussNewtonPlusSecondOrder(Rx, S, H);
+    return 1;
+}
+
+void TriangulationProblem::gaussNewtonPlusSecondOrder(const double* Rx, const Matx33d& S, Matx33d& H) const
+{
+    const int n2 = 2 * numViews_;
     for (int j = 0; j < 3; ++j)
         for (int k = j; k < 3; ++k)
         {
@@ -227,7 +256,6 @@ int TriangulationProblem::hessian(const Vec3d& x, const ProjectionHessian* secon
                 acc += Rx[3 * a + j] * Rx[3 * a + k];
             H(j, k) = H(k, j) = acc + 0.5 * (S(j, k) + S(k, j));
         }
-    return 1;
 }
 
 bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) const
@@ -238,7 +266,7 @@ bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) cons
         Ek = Mat::zeros(2 * n, np, CV_64F);
     if (cost_ == COST_REPROJECTION)
     {
-        Rp = -whiten_;
+        Rp = -*whiten_;
         if (Rk)
         {
             std::vector<double> jk(2 * np);
@@ -255,7 +283,7 @@ bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) cons
     }
     else
     {
-        Rp = whiten_.clone();
+        Rp = whiten_->clone();
         if (Rk)
             for (int i = 0; i < n; ++i)
             {
@@ -277,7 +305,7 @@ bool TriangulationProblem::inputJacobians(const Vec3d& x, Mat& Rp, Mat* Rk) cons
             }
     }
     if (Rk)
-        *Rk = whiten_ * Ek;
+        *Rk = *whiten_ * Ek;
     return true;
 }
 

@@ -97,7 +97,7 @@ class CV_EXPORTS TriangulationProblem
 {
 public:
     /** Back-projects the 2N stacked image points p. `cost` is COST_REPROJECTION or COST_RAY_DISTANCE;
-    `whiten` is W = Lp^-1 (2N x 2N). With `withParamJacobians` the rays' d(c, v)/dk are kept for
+    `whiten` is W = Lp^-1 (2N x 2N); the problem keeps pointers to W and p, which must outlive it. With `withParamJacobians` the rays' d(c, v)/dk are kept for
     inputJacobians(). With `backproject` false (COST_REPROJECTION only) there are no rays: residual(), hessian()
     and inputJacobians() need none, midpoint() and inFrontOfAllViews() must not be called. Returns a #Status (the
     first back-projection failure). */
@@ -152,12 +152,14 @@ public:
     int cost() const { return cost_; }
 
 private:
+    //! H = Rx^T Rx + (S + S^T) / 2 (hessian()).
+    void gaussNewtonPlusSecondOrder(const double* Rx, const Matx33d& S, Matx33d& H) const;
     //! r = W e and, if Rx, Rx = W Je (Je 2N x 3 row-major).
     void whiten(const double* e, const double* Je, double* r, double* Rx) const;
 
     const ImageFormationModel* model_ = nullptr;
     int cost_ = COST_REPROJECTION;
-    Mat whiten_;
+    const Mat* whiten_ = nullptr;  // W of init(), which the caller keeps (as p)
     bool diagonalWhitener_ = false;  // W diagonal (independent image coordinates): r = diag(W) e
     const double* p_ = nullptr;
     int numViews_ = 0;

@@ -111,6 +111,43 @@ TEST(StereoUncertainty_SecondDerivatives, pinholeProjectionHessianIsCentralDiffe
     }
 }
 
+TEST(StereoUncertainty_SecondDerivatives, projectionWithHessianIsProjectionAndHessianBitForBit)
+{
+    // The one-call form the cost's Hessian uses with a diagonal whitener (a radial-only view shares the work of
+    // the two, another view calls them) gives the values of projectPoint() and projectPointHessian(), exactly.
+    const Ptr<ImageFormationModel> models[] = {builtinModel("paper-rig"), fullDistortionRig()};
+    const Vec3d points[] = {Vec3d(0, 0, 1000), Vec3d(-300, 250, 1200), Vec3d(450, -380, 2500), Vec3d(100, 300, 3000)};
+    const Vec2d c(1 / 0.7, 1 / 1.3), offset(0.8, -1.9);
+    for (const Ptr<ImageFormationModel>& model : models)
+    {
+        const cv::stereo_uncertainty::detail::ProjectionHessian* second = dynamic_cast<const cv::stereo_uncertainty::detail::ProjectionHessian*>(model.get());
+        ASSERT_TRUE(second != 0);
+        for (int view = 0; view < model->numViews(); ++view)
+            for (const Vec3d& X : points)
+            {
+                Vec2d q, r;
+                Matx23d J, Rx;
+                Matx33d H, Hw;
+                ASSERT_EQ(STATUS_OK, model->projectPoint(view, X, q, &J));
+                const Vec2d observed = q + offset;
+                ASSERT_EQ(STATUS_OK, second->projectPointWithHessian(view, X, observed, c, r, Rx, H));
+                for (int a = 0; a < 2; ++a)
+                {
+                    EXPECT_EQ(r[a], c[a] * (q[a] - observed[a]));
+                    for (int b = 0; b < 3; ++b)
+                        EXPECT_EQ(Rx(a, b), c[a] * J(a, b));
+                }
+                ASSERT_EQ(STATUS_OK, second->projectPointHessian(view, X, Vec2d(c[0] * r[0], c[1] * r[1]), Hw));
+                for (int a = 0; a < 9; ++a)
+                    EXPECT_EQ(H.val[a], Hw.val[a]) << "view " << view << " X " << X;
+            }
+        Vec2d r;
+        Matx23d Rx;
+        Matx33d H;
+        EXPECT_EQ(STATUS_BEHIND_VIEW, second->projectPointWithHessian(0, Vec3d(0, 0, -100), Vec2d(0, 0), c, r, Rx, H));
+    }
+}
+
 //! Sigma_p with correlated coordinates within and across views (whitener not diagonal), and its whitener.
 Mat correlatedWhitener(int n2)
 {

@@ -79,7 +79,9 @@ static bool sameBits(const Mat& a, const Mat& b)
 static Mat checkedParamCov(const Mat& paramCov, int np)
 {
     ParamCovCache& cache = paramCovCache();
-    if (!sameBits(cache.given, paramCov))
+    // The check is also of the size against the model's np: the same bytes seen with a model of another size
+    // are checked again (and rejected), not taken from the entry.
+    if (paramCov.rows != np || paramCov.cols != np || !sameBits(cache.given, paramCov))
     {
         const Mat checked = checkCovariance(paramCov, np, "errors.paramCov", false);  // throws before the entry changes
         cache.given = paramCov.clone();

@@ -1292,6 +1292,30 @@ TEST(StereoUncertainty_Propagation, paramCovChangedInPlaceIsCheckedAgain)
     EXPECT_EQ(0.0, maxAbs(Mat(again.covariance) - Mat(expected.covariance)));
 }
 
+TEST(StereoUncertainty_Propagation, paramCovCheckedAgainForAModelOfAnotherSize)
+{
+    // The per-thread cache of the checked Sigma_k is keyed on its bytes, but the check is also of its size against
+    // the model's numParams(): the same bytes given with a model of another size must be rejected as they are on
+    // a fresh thread. Before the fix, a 4 x 4 Sigma_k seen with the 4-parameter AffineRig was taken for the paper
+    // rig's 24 parameters (the other 20 then exact, status ok), and a 24 x 24 one for AffineRig (indices past k).
+    const Ptr<ImageFormationModel> affine = affineRig(), rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> triAffine = Triangulator::create(affine), triRig = Triangulator::create(rig);
+    const Mat pAffine = imagePointsOf(*affine, Vec3d(1, 2, 3)), pRig = imagePointsOf(*rig, Vec3d(60, -40, 1500));
+    ASSERT_NE(affine->numParams(), rig->numParams());
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+    {
+        SCOPED_TRACE(prop->getDefaultName());
+        InputErrors small, large;
+        small.paramCov = relativeParamCov(*affine);
+        large.paramCov = relativeParamCov(*rig);
+        ASSERT_EQ(STATUS_OK, prop->propagatePoint(triAffine, pAffine, small).status);
+        EXPECT_THROW(prop->propagatePoint(triRig, pRig, small), cv::Exception);
+        ASSERT_EQ(STATUS_OK, prop->propagatePoint(triRig, pRig, large).status);
+        EXPECT_THROW(prop->propagatePoint(triAffine, pAffine, large), cv::Exception);
+    }
+}
+
 TEST(StereoUncertainty_Propagation, DISABLED_methodsWithinOnePercentOfMillionSampleMonteCarlo)
 {
     const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");

@@ -111,6 +111,40 @@ TEST(StereoUncertainty_Allocations, fixedSizeTriangulationOfPrismAllocatesNothin
             << (fromGuess ? "from a guess" : "from the midpoint");
 }
 
+TEST(StereoUncertainty_Allocations, singlePointPropagationTakesTheDirectPaths)
+{
+    // propagatePoint() of one point without calibration error and with the triangulator's own Sigma_p takes the
+    // linearization's and the UT's direct paths (no PointSetProblem, no Mat). The tests of those paths compare them
+    // bit for bit with propagatePoints(), which a direct path that always declined would pass as well: here the
+    // direct paths allocate nothing per point, the general path (the same points through propagatePoints())
+    // allocates on every point, so a declined direct path fails this.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat P = imagePoints(*rig, Vec3d(-300, -300, 1000), Vec3d(500, 300, 3000), 1.0, 200);
+    for (const Ptr<ErrorPropagator>& prop : {Ptr<ErrorPropagator>(LinearizationPropagator::create()),
+                                             Ptr<ErrorPropagator>(UnscentedPropagator::create())})
+    {
+        SCOPED_TRACE(prop->getDefaultName());
+        const InputErrors errors;
+        ASSERT_EQ(STATUS_OK, prop->propagatePoint(tri, P.row(0), errors).status);  // warm-up
+        ASSERT_EQ(STATUS_OK, prop->propagatePoints(tri, P.row(0), errors).status);
+        long long direct = 0, general = 0;
+        for (int i = 0; i < P.rows; ++i)
+        {
+            long long before = g_allocations.load();
+            const PointUncertainty u = prop->propagatePoint(tri, P.row(i), errors);
+            direct += g_allocations.load() - before;
+            EXPECT_EQ(STATUS_OK, u.status) << i;
+            before = g_allocations.load();
+            const PointSetUncertainty s = prop->propagatePoints(tri, P.row(i), errors);
+            general += g_allocations.load() - before;
+            EXPECT_EQ(STATUS_OK, s.status) << i;
+        }
+        EXPECT_EQ(0, direct);
+        EXPECT_GE(general, P.rows);  // the counter sees the general path
+    }
+}
+
 /** The bytes of cv::Mat data alive, and their peak: a MatAllocator that delegates to OpenCV's standard one and
 counts (Mat data goes through cv::fastMalloc, not operator new). Installed as the default allocator for one
 test; Mats it allocated return to it when released (UMatData::currAllocator), so it lives for the program. */

@@ -137,6 +137,9 @@ detail::SolverSettings detail::solverSettings(const Triangulator::Params& params
     return s;
 }
 
+//! Gauss-Newton steps tried after a fixed-size solve that acceptOptimum() refused as no_convergence.
+static const int kPolishSteps = 3;
+
 int detail::triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten,
                                  const SolverSettings& params, const double* imagePoints, Vec3d& worldPoint,
                                  const Vec3d* initialGuess)
@@ -166,7 +169,23 @@ int detail::triangulatePointWith(const ImageFormationModel& model, int cost, con
         solved = STATUS_NO_CONVERGENCE;
     if (solved != STATUS_OK)
         return solved;
-    const int accepted = detail::acceptOptimum(problem, x0, x, eq);
+    int accepted = detail::acceptOptimum(problem, x0, x, eq);
+    // Near a pole of a view's distortion (stereo_calib's first view at r / r* > 0.998) the projection's own rounding,
+    // |dr_d/dr| ulp(r) fx, is far above the rounding the fixed-size solver's noise test assumes for a residual:
+    // its ratios rho are noise there, it rejects the short steps and leaves on a damped one before the optimum,
+    // which acceptOptimum() then refuses (0.25% of 1-px samples at (17.46, 0, 15), all of which cv::LMSolver
+    // solves). Undamped Gauss-Newton steps from there reach it; the result must pass the same acceptance.
+    // Only points that failed as no_convergence take this: every other result is unchanged.
+    for (int k = 0; k < kPolishSteps && accepted == STATUS_NO_CONVERGENCE && params.solver == SOLVER_FIXED_SIZE; ++k)
+    {
+        Vec3d step;
+        if (!detail::solveCholesky3(eq.A, eq.g, step))
+            break;
+        x -= step;
+        if (!detail::normalEquations(problem, x, eq))
+            break;
+        accepted = detail::acceptOptimum(problem, x0, x, eq);
+    }
     if (accepted != STATUS_OK)
         return accepted;
     worldPoint = x;

@@ -512,5 +512,42 @@ TEST(StereoUncertainty_Triangulator, terminationCriteriaAsInCalib3d)
     EXPECT_NE(x0, x);
 }
 
+
+// Near a pole of the rational distortion (stereo_calib's first view, r* = 1.165: the true point (17.46, 0, 15) has
+// r / r* = 0.9991 there and its pixel lies 43 000 px out) the projection's rounding, |dr_d/dr| ulp(r) fx, is far
+// above what the fixed-size solver's noise test assumes: 51 of these 20000 1-px samples (17 at x = 17.44) failed
+// as no_convergence, although cv::LMSolver solves every one and its point passes the same acceptance; Monte Carlo
+// dropped them. Both solvers must succeed on each, within twice the accepted Gauss-Newton step of each other.
+TEST(StereoUncertainty_Triangulator, samplesNearThePoleOfTheRationalModelTriangulate)
+{
+    const Ptr<PinholeRigModel> rig = su_test::stereoCalibRig();
+    Triangulator::Params reference;
+    reference.solver = SOLVER_LMSOLVER;
+    const Ptr<Triangulator> tri = Triangulator::create(rig), triRef = Triangulator::create(rig, noArray(), reference);
+    for (const double X : {17.44, 17.46})
+    {
+        Vec2d uv[2];
+        for (int v = 0; v < 2; ++v)
+            ASSERT_EQ(STATUS_OK, rig->projectPoint(v, Vec3d(X, 0, 15), uv[v]));
+        RNG rng(5);
+        int failed = 0;
+        for (int s = 0; s < 20000; ++s)
+        {
+            double p[4];
+            for (int a = 0; a < 4; ++a)
+                p[a] = uv[a / 2][a % 2] + rng.gaussian(1.0);
+            Vec3d x, xRef;
+            ASSERT_EQ(STATUS_OK, triRef->triangulatePoint(p, xRef)) << "x " << X << " sample " << s;
+            const int st = tri->triangulatePoint(p, x);
+            failed += st != STATUS_OK;
+            if (st == STATUS_OK)
+            {
+                EXPECT_LE(cv::norm(x - xRef), 2e-8 * (1 + cv::norm(xRef))) << "x " << X << " sample " << s;
+            }
+        }
+        EXPECT_EQ(0, failed) << "x " << X;
+    }
+}
+
 }  // namespace
 }  // namespace opencv_test

@@ -35,6 +35,18 @@ Mat toPointMatrix(InputArray points, int dims, const char* what)
     return out.isContinuous() ? out : out.clone();
 }
 
+void checkFinite(const Mat& m, const char* what)
+{
+    CV_Assert(m.depth() == CV_64F && m.channels() == 1);
+    for (int i = 0; i < m.rows; ++i)
+    {
+        const double* row = m.ptr<double>(i);
+        for (int j = 0; j < m.cols; ++j)
+            if (!std::isfinite(row[j]))
+                CV_Error(Error::StsBadArg, format("%s must be finite, entry (%d,%d) is %g", what, i, j, row[j]));
+    }
+}
+
 Mat toColumnVector(InputArray v, const char* what)
 {
     if (v.empty())

@@ -19,6 +19,10 @@ N x 1 / 1 x N dims-channel (e.g. vector<Point3d>), of depth CV_32F or CV_64F; an
 Throws StsBadSize naming `what` otherwise. */
 Mat toPointMatrix(InputArray points, int dims, const char* what);
 
+/** Throws StsBadArg "<what> must be finite, entry (i,j) is nan" at the first NaN or infinite entry of a CV_64F
+matrix (the points of toPointMatrix(), say). */
+void checkFinite(const Mat& m, const char* what);
+
 /** Converts a 1-channel vector (row, column, or vector<double>) to an n x 1 CV_64F matrix; throws StsBadSize
 naming `what` when it is not a vector. */
 Mat toColumnVector(InputArray v, const char* what);

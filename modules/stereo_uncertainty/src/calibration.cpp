@@ -192,6 +192,9 @@ void computeStereoReprojectionResiduals(const Ptr<PinholeRigModel>& rig, InputAr
                                                "points, got %d, %d, %d", v, (int)n, (int)obs.objectPoints[v].size(),
                                                (int)obs.image[0][v].size(), (int)obs.image[1][v].size()));
     }
+    for (int v = 0; v < N; ++v)
+        if (!checkRange(rvecs[v]) || !checkRange(tvecs[v]))
+            CV_Error(Error::StsBadArg, format("%s[%d] must be finite", checkRange(rvecs[v]) ? "tvecs" : "rvecs", v));
     obs.used = Mat(N, 2 * obs.numCorners(), CV_8U, Scalar(1));
     std::vector<int> views(N);
     std::iota(views.begin(), views.end(), 0);

@@ -78,10 +78,7 @@ DesignSetup::DesignSetup(const Ptr<SystemDesign>& design_, InputArray volumePoin
     volume = toPointMatrix(volumePoints, 3, "volumePoints");
     if (volume.rows < 1)
         CV_Error(Error::StsBadSize, "volumePoints must hold at least one point (K x 3, mm)");
-    for (int j = 0; j < volume.rows; ++j)
-        for (int a = 0; a < 3; ++a)
-            if (!std::isfinite(volume.at<double>(j, a)))
-                CV_Error(Error::StsBadArg, format("volumePoints must be finite, entry (%d,%d) is %g", j, a, volume.at<double>(j, a)));
+    checkFinite(volume, "volumePoints");
     const DesignCriterion& c = criterion;
     if (c.quantity != DESIGN_SIGMA_Z && c.quantity != DESIGN_SIGMA_3D && c.quantity != DESIGN_SEGMENT_INTERVAL)
         CV_Error(Error::StsOutOfRange, format("criterion.quantity must be a DesignQuantity (0, 1 or 2), got %d", c.quantity));

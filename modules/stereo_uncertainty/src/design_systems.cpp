@@ -166,8 +166,9 @@ public:
     }
     String envelopeName() const CV_OVERRIDE { return "rig_width"; }
     double maxEnvelope() const CV_OVERRIDE { return p_.maxWidth; }
-    double envelopeSize(const Ptr<ImageFormationModel>&, InputArray) const CV_OVERRIDE
+    double envelopeSize(const Ptr<ImageFormationModel>&, InputArray worldPoints) const CV_OVERRIDE
     {
+        detail::checkFinite(detail::toPointMatrix(worldPoints, 3, "worldPoints"), "worldPoints");
         return p_.baseline + p_.housingWidth;
     }
     Params getParams() const CV_OVERRIDE { return p_; }
@@ -243,6 +244,7 @@ public:
     {
         CV_Assert(model);
         const Mat X = detail::toPointMatrix(worldPoints, 3, "worldPoints");
+        detail::checkFinite(X, "worldPoints");
         double r = 0;
         for (int j = 0; j < X.rows; ++j)
             for (int view = 0; view < model->numViews(); ++view)

@@ -130,6 +130,7 @@ public:
             X = detail::toPointMatrix(truePoints, 3, "truePoints");
             if (X.rows != M)
                 CV_Error(Error::StsBadSize, format("truePoints must have one row per row of imagePoints (%d), got %d", M, X.rows));
+            detail::checkFinite(X, "truePoints");
             const String why = meas->degeneracy(X.ptr<double>(), M);
             if (!why.empty())
                 CV_Error(Error::StsBadArg, "truePoints: " + why);

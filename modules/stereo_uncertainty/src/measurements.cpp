@@ -72,6 +72,7 @@ int Measurement::evaluate(InputArray points, double& r, OutputArray grad) const
     if (!acceptsNumPoints(X.rows))
         CV_Error(Error::StsBadSize, format("points: the %s measurement does not take %d points (it takes %d%s)",
                                            kind().c_str(), X.rows, numPoints(), acceptsNumPoints(numPoints() + 1) ? " or more" : ""));
+    detail::checkFinite(X, "points");
     const int st = value(X.ptr<double>(), X.rows, r);
     if (st != MEASUREMENT_OK)
         return st;

@@ -75,11 +75,7 @@ PointSetUncertainty ErrorPropagator::propagatePoints(const Ptr<Triangulator>& tr
         if (reference.rows != M)
             CV_Error(Error::StsBadSize, format("truePoints must have one row per image point row (%d), got %d", M,
                                                reference.rows));
-        for (int i = 0; i < M; ++i)
-            for (int a = 0; a < 3; ++a)
-                if (!std::isfinite(reference.at<double>(i, a)))
-                    CV_Error(Error::StsBadArg, format("truePoints must be finite, entry (%d,%d) is %g", i, a,
-                                                      reference.at<double>(i, a)));
+        detail::checkFinite(reference, "truePoints");
     }
     const FunctionUncertainty e = propagateFunction(triangulator, P, errors, detail::IdentityFunction(3 * M));
     PointSetUncertainty u;

@@ -3,6 +3,7 @@
 //
 // Numerical edge cases (issue #10): each is either a result or its own status, never a plausible wrong number.
 #include "test_precomp.hpp"
+#include <functional>
 
 namespace opencv_test {
 namespace {
@@ -174,6 +175,138 @@ TEST(StereoUncertainty_EdgeCases, nanAndInfInEveryArrayInput)
         EXPECT_THROW(LinearizationPropagator::create()->propagatePoint(Triangulator::create(rig), good, InputErrors(),
                                                                         Mat((Mat_<double>(1, 3) << 0, 0, bad))),
                      cv::Exception);
+    }
+}
+
+/** `f` throws a cv::Exception whose message contains `part`. */
+::testing::AssertionResult throwsNaming(const std::function<void()>& f, const std::string& part)
+{
+    try
+    {
+        f();
+    }
+    catch (const cv::Exception& e)
+    {
+        if (e.err.find(part) != std::string::npos)
+            return ::testing::AssertionSuccess();
+        return ::testing::AssertionFailure() << "message \"" << e.err << "\" lacks \"" << part << "\"";
+    }
+    return ::testing::AssertionFailure() << "no exception";
+}
+
+// The same for the prism, the measurements, the error budget, design and calibration: a NaN or Inf coordinate of
+// a measured point used to give MEASUREMENT_OK with a NaN value, NaN true points a NaN true value, a NaN
+// working-volume point an envelope without it, and a NaN board pose "a board point is behind a camera".
+TEST(StereoUncertainty_EdgeCases, nanAndInfInTheOtherArrayInputs)
+{
+    const Ptr<ImageFormationModel> endo = builtinModel("paper-endoscope"), rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    Mat P;
+    P.push_back(imagePointsOf(*rig, Vec3d(0, 0, 2000)));
+    P.push_back(imagePointsOf(*rig, Vec3d(10, 0, 2000)));
+    InputErrors e;
+    e.imagePointCov = Mat(1, 1, CV_64F, Scalar(0.25));
+    const Ptr<Measurement> length = SegmentLength::create();
+    for (const double bad : {kNan, kInf})
+    {
+        // the prism's point inputs: a status; its parameters and geometry: an exception naming the entry
+        Vec2d q;
+        Ray ray;
+        EXPECT_EQ(STATUS_INVALID_INPUT, endo->projectPoint(0, Vec3d(bad, 0, 40), q));
+        EXPECT_EQ(STATUS_INVALID_INPUT, endo->backprojectPoint(1, Vec2d(200, bad), ray));
+        Mat pix, st, o, d;
+        endo->project(0, Mat((Mat_<double>(1, 3) << 0, bad, 40)), pix, st);
+        EXPECT_EQ(STATUS_INVALID_INPUT, st.at<int>(0));
+        endo->backproject(1, Mat((Mat_<double>(1, 2) << bad, 40)), o, d, st);
+        EXPECT_EQ(STATUS_INVALID_INPUT, st.at<int>(0));
+        Mat k;
+        endo->getParams(k);
+        k.at<double>(2) = bad;
+        EXPECT_TRUE(throwsNaming([&] { endo->withParams(k); }, "params[2] (cx) must be finite"));
+        PrismModel::Geometry g;
+        g.glassIndex = bad;
+        EXPECT_TRUE(throwsNaming([&] { PrismModel::create(g); }, "glassIndex must be finite"));
+        const Mat K(Matx33d(1000, 0, 320, 0, 1000, 240, 0, 0, 1));
+        const std::vector<Mat> Ks = {K, K}, Ds = {Mat::zeros(5, 1, CV_64F), Mat::zeros(5, 1, CV_64F)};
+        const std::vector<Mat> rv = {Mat::zeros(3, 1, CV_64F), Mat(Vec3d(0, bad, 0))};
+        const std::vector<Mat> tv = {Mat::zeros(3, 1, CV_64F), Mat(Vec3d(-100, 0, 0))};
+        EXPECT_TRUE(throwsNaming([&] { PinholeRigModel::createMultiView(Ks, Ds, std::vector<Size>(2), rv, tv); },
+                                 "rvecs[1] must be finite"));
+
+        // measurements: the points of evaluate() and the true points of an estimate name themselves
+        double r = 0;
+        EXPECT_TRUE(throwsNaming([&] { length->evaluate(Mat((Mat_<double>(2, 3) << 0, 0, 1000, bad, 0, 1000)), r); },
+                                 "points must be finite, entry (1,0)"));
+        Mat Pb = P.clone();
+        Pb.at<double>(1, 0) = bad;
+        const Ptr<ErrorPropagator> methods[3] = {LinearizationPropagator::create(), UnscentedPropagator::create(),
+                                                 MonteCarloPropagator::create()};
+        for (const Ptr<ErrorPropagator>& m : methods)
+            EXPECT_TRUE(throwsNaming([&] { estimateMeasurementUncertainty(m, tri, length, Pb, e); },
+                                     "imagePoints must be finite, entry (1,0)"))
+                << m->getDefaultName();
+        const Mat truth = (Mat_<double>(2, 3) << 0, 0, 2000, 10, bad, 2000);
+        EXPECT_TRUE(throwsNaming([&] { estimateMeasurementUncertainty(methods[0], tri, length, P, e, truth); },
+                                 "truePoints must be finite, entry (1,1)"));
+        EXPECT_TRUE(throwsNaming([&] { LinearizationPropagator::create()->propagatePoints(tri, P, e, truth); },
+                                 "truePoints must be finite, entry (1,1)"));
+
+        // the error budget: a world point that is not finite is a point that is not seen
+        EXPECT_EQ(STATUS_INVALID_INPUT, computeErrorBudget(tri, Mat((Mat_<double>(1, 3) << 0, bad, 2000)), e).status);
+        EXPECT_EQ(STATUS_INVALID_INPUT, computeErrorBudget(tri, truth, e, length).status);
+
+        // design: variables and working-volume points
+        const Ptr<SystemDesign> designs[2] = {RigDesign::create(), EndoscopeDesign::create()};
+        const Mat volumes[2] = {(Mat_<double>(2, 3) << 0, 0, 1000, 0, bad, 2000), (Mat_<double>(2, 3) << 0, 0, 30, bad, 0, 40)};
+        for (int i = 0; i < 2; ++i)
+        {
+            const Ptr<SystemDesign>& dsg = designs[i];
+            Mat vars(1, (int)dsg->variableNames().size(), CV_64F, Scalar(bad));
+            EXPECT_TRUE(throwsNaming([&] { dsg->withVariables(vars); }, "must be finite")) << i;
+            EXPECT_TRUE(throwsNaming([&] { dsg->envelopeSize(dsg->createModel(), volumes[i]); }, "worldPoints must be finite"))
+                << i;
+            EXPECT_TRUE(throwsNaming([&] { evaluateDesign(dsg, volumes[i], DesignCriterion(), e); },
+                                     "volumePoints must be finite"))
+                << i;
+            MonteCarloPropagator::Params mp;
+            mp.numSamples = 200;
+            EXPECT_TRUE(throwsNaming([&] { checkDesignByMonteCarlo(dsg, volumes[i], DesignCriterion(), e, mp); },
+                                     "volumePoints must be finite"))
+                << i;
+        }
+
+        // calibration: board points, corners and board poses
+        std::vector<std::vector<Point3f>> obj(3);
+        std::vector<std::vector<Point2f>> img1(3), img2(3);
+        for (int v = 0; v < 3; ++v)
+            for (int a = 0; a < 6; ++a)
+                for (int b = 0; b < 5; ++b)
+                {
+                    obj[v].push_back(Point3f(a * 10.f, b * 10.f, 0));
+                    img1[v].push_back(Point2f(300 + a * 20.f + v, 200 + b * 20.f));
+                    img2[v].push_back(Point2f(250 + a * 20.f + v, 200 + b * 20.f));
+                }
+        Mat K1, D1, K2, D2, R, T;
+        std::vector<std::vector<Point2f>> img1b = img1;
+        img1b[1][3].x = (float)bad;
+        EXPECT_TRUE(throwsNaming([&] { calibrateStereoRig(obj, img1b, img2, K1, D1, K2, D2, Size(640, 480), R, T); },
+                                 "imagePoints1[1]: point 3 is not finite"));
+        std::vector<std::vector<Point3f>> objb = obj;
+        objb[2][4].y = (float)bad;
+        EXPECT_TRUE(throwsNaming([&] { calibrateStereoRig(objb, img1, img2, K1, D1, K2, D2, Size(640, 480), R, T); },
+                                 "objectPoints[2]: point 4 is not finite"));
+        const Ptr<PinholeRigModel> pinhole = rig.dynamicCast<PinholeRigModel>();
+        std::vector<Vec3d> rvecs(3), tvecs(3, Vec3d(0, 0, 1000));
+        Mat res;
+        EXPECT_TRUE(throwsNaming([&] { computeStereoReprojectionResiduals(pinhole, objb, img1, img2, rvecs, tvecs, res); },
+                                 "objectPoints[2]: point 4 is not finite"));
+        tvecs[1][0] = bad;
+        EXPECT_TRUE(throwsNaming([&] { computeStereoReprojectionResiduals(pinhole, obj, img1, img2, rvecs, tvecs, res); },
+                                 "tvecs[1] must be finite"));
+        tvecs[1][0] = 0;
+        rvecs[2][1] = bad;
+        EXPECT_TRUE(throwsNaming([&] { computeStereoReprojectionResiduals(pinhole, obj, img1, img2, rvecs, tvecs, res); },
+                                 "rvecs[2] must be finite"));
     }
 }
 

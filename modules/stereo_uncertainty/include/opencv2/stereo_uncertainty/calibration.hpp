@@ -185,8 +185,8 @@ have the same number n of points.
 then camera 2's, px.
 @param jacobian optional output 4nN x (numParams() + 6N) CV_64F: d(residuals)/d(k, rvec_0, tvec_0, rvec_1, ...),
 k in the rig's paramNames() order.
-@throws cv::Exception naming the argument for mismatched sizes, or (StsBadArg) when a board point is behind a
-camera.
+@throws cv::Exception naming the argument for mismatched sizes or a non-finite entry, or (StsBadArg) when a board
+point is behind a camera.
  */
 CV_EXPORTS void computeStereoReprojectionResiduals(const Ptr<PinholeRigModel>& rig, InputArrayOfArrays objectPoints,
                                                      InputArrayOfArrays imagePoints1, InputArrayOfArrays imagePoints2,

@@ -61,6 +61,7 @@ public:
     @param model the design's model (createModel()).
     @param worldPoints K x 3 points (world frame, mm), each seen by every view (points that are not are
     ignored).
+    @throws cv::Exception (StsBadArg) naming the entry when a coordinate is NaN or infinite.
      */
     CV_WRAP virtual double envelopeSize(const Ptr<ImageFormationModel>& model, InputArray worldPoints) const = 0;
 };

@@ -112,7 +112,8 @@ public:
     @param value output r (in unit()), valid when MEASUREMENT_OK is returned.
     @param gradient optional output 1 x 3M CV_64F, dr/d(x1, y1, z1, x2, ...).
     @return a #MeasurementStatus.
-    @throws cv::Exception (StsBadSize) naming `points` when the number of points is not accepted.
+    @throws cv::Exception (StsBadSize) naming `points` when the number of points is not accepted, (StsBadArg)
+    naming the entry when a coordinate is NaN or infinite.
      */
     CV_WRAP int evaluate(InputArray points, CV_OUT double& value, OutputArray gradient = noArray()) const;
 };
@@ -410,8 +411,8 @@ public:
     @param errors the image and calibration errors (InputErrors; per-point or stacked 2NM x 2NM image errors).
     @param truePoints optional M x 3 true world points (mm) for trueValue and the bias; default T(p-bar, k-bar).
     @throws cv::Exception (StsBadSize) naming `imagePoints` when the measurement does not take M points,
-    (StsBadArg) naming `truePoints` when r is degenerate there (e.g. coincident points: a segment of zero length
-    has no gradient and no meaningful interval), (StsNotImplemented) for ANALYSIS_INTERVAL with a measurement
+    (StsBadArg) naming `truePoints` when an entry is not finite or r is degenerate there (e.g. coincident points: a
+    segment of zero length has no gradient and no meaningful interval), (StsNotImplemented) for ANALYSIS_INTERVAL with a measurement
     without Measurement::intervalValue(), and as ErrorPropagator::propagatePoints() for the other inputs.
     Failures of the data (triangulation, a degenerate sigma point) are a status.
      */

@@ -135,6 +135,19 @@ std::vector<double> gridCoordinates(int size, double step)
     return c;
 }
 
+/** d(pixel)/dX of a view's projection by central differences (2 x 3). */
+Mat numericPointJacobian(const ImageFormationModel& model, int view, const Vec3d& X)
+{
+    return su_test::numericJacobian(
+        [&](const Mat& x, Mat& y) {
+            Vec2d p;
+            const bool ok = model.projectPoint(view, Vec3d(x.at<double>(0), x.at<double>(1), x.at<double>(2)), p) == STATUS_OK;
+            y = Mat(p, true);
+            return ok;
+        },
+        Mat(X, true));
+}
+
 //! d(u,v)/dk of projectPoint as a 2 x numParams() Mat.
 Mat projectParamJacobian(const Ptr<ImageFormationModel>& model, int view, const Vec3d& X, Mat* dX = 0)
 {
@@ -235,14 +248,7 @@ TEST(StereoUncertainty_PinholeRigModel, projectJacobiansMatchFiniteDifferences)
             const Vec3d X(P.x, P.y, P.z);
             Mat dX;
             const Mat dK = projectParamJacobian(rig, 1, X, &dX);
-            const Mat numX = su_test::numericJacobian(
-                [&](const Mat& x, Mat& y) {
-                    Vec2d p;
-                    const bool ok = rig->projectPoint(1, Vec3d(x.at<double>(0), x.at<double>(1), x.at<double>(2)), p) == STATUS_OK;
-                    y = Mat(p, true);
-                    return ok;
-                },
-                Mat(X, true));
+            const Mat numX = numericPointJacobian(*rig, 1, X);
             const Mat numK = su_test::numericJacobian(
                 [&](const Mat& k, Mat& y) {
                     Vec2d p;
@@ -331,14 +337,7 @@ TEST(StereoUncertainty_PinholeRigModel, radialOnlyProjectionPathEqualsGeneralPat
                     const Mat dt = jac.rowRange(2 * (int)i, 2 * (int)i + 2).colRange(3, 6);
                     EXPECT_TRUE(su_test::jacobianNear(toMat(jFast), dt * Mat(R), kAnalyticJacobianRelTol)) << n << " coefficients";
                 }
-                const Mat numX = su_test::numericJacobian(
-                    [&](const Mat& x, Mat& y) {
-                        Vec2d p;
-                        const bool ok = rig->projectPoint(1, Vec3d(x.at<double>(0), x.at<double>(1), x.at<double>(2)), p) == STATUS_OK;
-                        y = Mat(p, true);
-                        return ok;
-                    },
-                    Mat(Xi, true));
+                const Mat numX = numericPointJacobian(*rig, 1, Xi);
                 EXPECT_TRUE(su_test::jacobianNear(toMat(jFast), numX, kFdRelTol)) << n << " coefficients";
             }
         }

@@ -3,12 +3,12 @@
 //
 // Numerical edge cases (issue #10): each is either a result or its own status, never a plausible wrong number.
 #include "test_precomp.hpp"
-#include <functional>
 
 namespace opencv_test {
 namespace {
 
 using namespace cv::stereo_uncertainty;
+using su_test::throwsNaming;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
@@ -176,22 +176,6 @@ TEST(StereoUncertainty_EdgeCases, nanAndInfInEveryArrayInput)
                                                                         Mat((Mat_<double>(1, 3) << 0, 0, bad))),
                      cv::Exception);
     }
-}
-
-/** `f` throws a cv::Exception whose message contains `part`. */
-::testing::AssertionResult throwsNaming(const std::function<void()>& f, const std::string& part)
-{
-    try
-    {
-        f();
-    }
-    catch (const cv::Exception& e)
-    {
-        if (e.err.find(part) != std::string::npos)
-            return ::testing::AssertionSuccess();
-        return ::testing::AssertionFailure() << "message \"" << e.err << "\" lacks \"" << part << "\"";
-    }
-    return ::testing::AssertionFailure() << "no exception";
 }
 
 // The same for the prism, the measurements, the error budget, design and calibration: a NaN or Inf coordinate of

@@ -13,6 +13,7 @@ namespace opencv_test {
 namespace {
 
 using namespace cv::stereo_uncertainty;
+using su_test::throwsNaming;
 
 // ---- tolerances ------------------------------------------------------------------------------------------
 
@@ -166,20 +167,6 @@ Mat rayVector(const Ray& r)
     return (Mat_<double>(6, 1) << r.c[0], r.c[1], r.c[2], r.v[0], r.v[1], r.v[2]);
 }
 
-::testing::AssertionResult throwsNaming(const std::function<void()>& f, const std::string& what)
-{
-    try
-    {
-        f();
-    }
-    catch (const cv::Exception& e)
-    {
-        if (e.err.find(what) != std::string::npos)
-            return ::testing::AssertionSuccess();
-        return ::testing::AssertionFailure() << "message \"" << e.err << "\" does not contain \"" << what << "\"";
-    }
-    return ::testing::AssertionFailure() << "nothing thrown (expected a message containing \"" << what << "\")";
-}
 
 // ---- forward map ---------------------------------------------------------------------------------------
 

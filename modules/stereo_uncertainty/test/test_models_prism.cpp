@@ -18,6 +18,7 @@ namespace opencv_test {
 namespace {
 
 using namespace cv::stereo_uncertainty;
+using su_test::throwsNaming;
 
 const double kDeg = CV_PI / 180;
 
@@ -74,22 +75,6 @@ double distanceToRay(const Vec3d& x, const Ray& r)
     return cv::norm(d - r.v * r.v.dot(d));
 }
 
-// The error message of f() (or "(no exception)") contains `what`.
-template <class F>
-::testing::AssertionResult throwsNaming(F f, const std::string& what)
-{
-    try
-    {
-        f();
-    }
-    catch (const cv::Exception& e)
-    {
-        if (e.err.find(what) != std::string::npos)
-            return ::testing::AssertionSuccess();
-        return ::testing::AssertionFailure() << "the message \"" << e.err << "\" does not name \"" << what << "\"";
-    }
-    return ::testing::AssertionFailure() << "no exception (expected one naming \"" << what << "\")";
-}
 
 // Least-squares point closest to a set of rays, and the rms distance of the rays from it.
 void leastSquaresCentre(const std::vector<Ray>& rays, Vec3d& centre, double& rmsMiss)

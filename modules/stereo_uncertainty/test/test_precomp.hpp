@@ -181,6 +181,23 @@ inline cv::Ptr<cv::stereo_uncertainty::PinholeRigModel> stereoCalibRig()
     return c.model.dynamicCast<cv::stereo_uncertainty::PinholeRigModel>();
 }
 
+/** f() throws a cv::Exception whose message contains `what` (the argument or entry it must name). */
+template <class F>
+::testing::AssertionResult throwsNaming(F f, const std::string& what)
+{
+    try
+    {
+        f();
+    }
+    catch (const cv::Exception& e)
+    {
+        if (e.err.find(what) != std::string::npos)
+            return ::testing::AssertionSuccess();
+        return ::testing::AssertionFailure() << "the message \"" << e.err << "\" does not name \"" << what << "\"";
+    }
+    return ::testing::AssertionFailure() << "no exception (expected one naming \"" << what << "\")";
+}
+
 }  // namespace su_test
 }  // namespace opencv_test
 

@@ -1079,6 +1079,20 @@ TEST(StereoUncertainty_Propagation, emptyImagePointCovIsTheTriangulators)
     EXPECT_GT(maxAbs(Mat(weighted.covariance) - Mat(unweighted.covariance)), 1e-3 * maxAbs(Mat(weighted.covariance)));
 }
 
+/** Rays that meet behind the cameras (one disparity sign of the two): propagatePoint()'s direct path and
+propagatePoints() give the same status, a failure for exactly one of the two points. */
+void expectSameStatusOnBothPathsBehindTheCameras(const Ptr<ErrorPropagator>& method, const Ptr<Triangulator>& tri)
+{
+    int failed = 0;
+    for (const Mat& q : {Mat((Mat_<double>(1, 4) << 1500, 600, 100, 600)), Mat((Mat_<double>(1, 4) << 100, 600, 1500, 600))})
+    {
+        const PointUncertainty a = method->propagatePoint(tri, q, InputErrors());
+        EXPECT_EQ(method->propagatePoints(tri, q, InputErrors()).status, a.status) << method->getDefaultName();
+        failed += a.status != STATUS_OK;
+    }
+    EXPECT_EQ(1, failed) << method->getDefaultName();
+}
+
 TEST(StereoUncertainty_LinearizationPropagator, directSinglePointPathEqualsTheGeneralPathBitForBit)
 {
     // propagatePoint() of one point with the triangulator's own Sigma_p takes a direct path (no PointSetProblem);
@@ -1126,16 +1140,7 @@ TEST(StereoUncertainty_LinearizationPropagator, directSinglePointPathEqualsTheGe
             }
         }
     EXPECT_EQ(120, compared);
-    // Rays that meet behind the cameras (one disparity sign of the two): the same status on both paths.
-    const Ptr<Triangulator> tri = Triangulator::create(rig);
-    int failed = 0;
-    for (const Mat& q : {Mat((Mat_<double>(1, 4) << 1500, 600, 100, 600)), Mat((Mat_<double>(1, 4) << 100, 600, 1500, 600))})
-    {
-        const PointUncertainty a = lin->propagatePoint(tri, q, InputErrors());
-        EXPECT_EQ(lin->propagatePoints(tri, q, InputErrors()).status, a.status);
-        failed += a.status != STATUS_OK;
-    }
-    EXPECT_EQ(1, failed);
+    expectSameStatusOnBothPathsBehindTheCameras(lin, Triangulator::create(rig));
 }
 
 // ---- the figures with 10^5-10^6 samples (minutes): run with --gtest_also_run_disabled_tests ----
@@ -1207,18 +1212,8 @@ TEST(StereoUncertainty_UnscentedPropagator, directSinglePointPathEqualsTheGenera
             }
         }
     EXPECT_EQ(12 * 8, compared);
-    // Rays that meet behind the cameras (one disparity sign of the two): the same status on both paths.
-    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
-    const Ptr<Triangulator> tri = Triangulator::create(rig);
-    const Ptr<ErrorPropagator> ut = UnscentedPropagator::create();
-    int failed = 0;
-    for (const Mat& q : {Mat((Mat_<double>(1, 4) << 1500, 600, 100, 600)), Mat((Mat_<double>(1, 4) << 100, 600, 1500, 600))})
-    {
-        const PointUncertainty a = ut->propagatePoint(tri, q, InputErrors());
-        EXPECT_EQ(ut->propagatePoints(tri, q, InputErrors()).status, a.status);
-        failed += a.status != STATUS_OK;
-    }
-    EXPECT_EQ(1, failed);
+    expectSameStatusOnBothPathsBehindTheCameras(UnscentedPropagator::create(),
+                                                Triangulator::create(builtinModel("paper-rig")));
 }
 
 TEST(StereoUncertainty_Propagation, batchIsTheSameOnOneAndTwoThreads)

@@ -470,8 +470,8 @@ public:
         if (!t.imagePointCov || !errors.paramCov.empty() || !errors.paramBias.empty() ||
             !isTriangulatorCov(errors.imagePointCov, *t.imagePointCov))
             return false;
-        const Ptr<ImageFormationModel> model = triangulator->getModel();
-        const int n2 = 2 * model->numViews();
+        const ImageFormationModel& model = *t.model;
+        const int n2 = 2 * model.numViews();
         AutoBuffer<double, 8 * 8> buf(6 * n2);
         double *p = buf.data(), *bias = p + n2, *A = bias + n2, *T = A + 3 * n2;
         Vec3d reference;
@@ -484,7 +484,7 @@ public:
         u.method = METHOD_LINEARIZATION;
         Vec3d x;
         if ((u.status = triangulator->triangulatePoint(p, x)) != STATUS_OK ||
-            (u.status = detail::linearizePoint(*model, t.secondDerivatives, triangulator->getCost(), *t.whiten, p, x,
+            (u.status = detail::linearizePoint(model, t.secondDerivatives, triangulator->getCost(), *t.whiten, p, x,
                                                A)) != STATUS_OK)
             return true;
         Vec3d shift;

@@ -137,8 +137,14 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
         {
             // A row with a non-finite entry gets its status (propagatePoints() would throw for the whole batch).
             // propagatePoint(): the propagators' direct paths where they apply, else propagatePoints() of the row.
+            // The row as a header on P's data without P's reference count: P.row(i) increments and decrements that
+            // one atomic counter for every row, and on two threads its cache line went back and forth per row (a
+            // linearization row is ~1 us).
+            const double* row = P.ptr<double>(i);
+            const Mat rowHeader(1, n2, CV_64F, const_cast<double*>(row));
             PointUncertainty u;
-            u.status = checkRange(P.row(i)) ? STATUS_OK : STATUS_INVALID_INPUT;
+            u.status = std::all_of(row, row + n2, [](double v) { return std::isfinite(v); }) ? STATUS_OK
+                                                                                          : STATUS_INVALID_INPUT;
             if (u.status == STATUS_OK)
             {
                 Ptr<ErrorPropagator> rowPropagator;
@@ -149,7 +155,7 @@ void ErrorPropagator::propagateBatch(const Ptr<Triangulator>& triangulator, Inpu
                     rowPropagator = MonteCarloPropagator::create(params);
                 }
                 const ErrorPropagator& propagator = rowPropagator ? *rowPropagator : *this;
-                u = propagator.propagatePoint(triangulator, P.row(i), errors);
+                u = propagator.propagatePoint(triangulator, rowHeader, errors);
             }
             const bool ok = u.status == STATUS_OK;
             for (int a = 0; a < 3; ++a)

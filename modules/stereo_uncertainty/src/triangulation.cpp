@@ -45,7 +45,7 @@ public:
     Ptr<ImageFormationModel> getModel() const CV_OVERRIDE { return model_; }
     int getCost() const CV_OVERRIDE { return cost_; }
     Mat getImagePointCov() const CV_OVERRIDE { return cov_.clone(); }
-    detail::TriangulatorInternals internals() const { return {&cov_, &whiten_, &sqrtCov_, second_}; }
+    detail::TriangulatorInternals internals() const { return {&cov_, &whiten_, &sqrtCov_, second_, model_.get()}; }
     Params getParams() const CV_OVERRIDE { return params_; }
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.Triangulator"; }
 
@@ -197,7 +197,7 @@ detail::TriangulatorInternals detail::triangulatorInternals(const Triangulator& 
     // TriangulatorImpl is final: comparing the type is the dynamic_cast, at a fraction of its cost (it is on
     // the path of every propagatePoint()).
     return typeid(triangulator) == typeid(TriangulatorImpl) ? static_cast<const TriangulatorImpl&>(triangulator).internals()
-                                                            : detail::TriangulatorInternals{0, 0, 0, 0};
+                                                            : detail::TriangulatorInternals{0, 0, 0, 0, 0};
 }
 
 namespace {

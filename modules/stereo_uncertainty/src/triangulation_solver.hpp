@@ -74,6 +74,9 @@ struct TriangulatorInternals
     const Mat* whiten;
     const Mat* sqrtImagePointCov;
     const ProjectionHessian* secondDerivatives;  //!< its model as a ProjectionHessian (null when it is none)
+    //! Its model, without getModel()'s Ptr copy: that copy's atomic reference count, shared by every row of a
+    //! batch, is a cache line the threads take from each other per row.
+    const ImageFormationModel* model;
 };
 TriangulatorInternals triangulatorInternals(const Triangulator& triangulator);
 

@@ -22,18 +22,29 @@ source <(sed -n '/^configure_and_build()/,/^}/p; /^ASAN_FLAGS=/p' test/sanitizer
   opencv_stereo_uncertainty -DSU_BUILD_FUZZERS=ON
 cmake --build "$B" -j"$JOBS" --target "${TARGETS[@]/#/fuzz_}"
 
-# Seed corpora: the calibration and covariance files of samples/data (each with a leading byte that picks the
-# file's extension, and the stereo_calib pairs joined at a 0xFF byte, as the targets read them); fuzz/seeds.
+# Seed corpora: the calibration and covariance files of samples/data and their XML and JSON twins in
+# fuzz/seeds/calibration (written from them by writeCalibration() and cv::FileStorage), each with a leading byte
+# that picks the file's extension (0 .yml, 1 .xml, 2 .json: kExtensions in fuzz/fuzz_targets.cpp), and the
+# stereo_calib pairs joined at a 0xFF byte, as the targets read them; fuzz/seeds for the others.
 D=samples/data
-seed() {  # TARGET NAME FILE...
-  local dir="$B/corpus/$1" name="$2"; shift 2
+S=fuzz/seeds/calibration
+seed() {  # TARGET NAME FILE [FILE2]: the extension byte from FILE's suffix
+  local dir="$B/corpus/$1" name="$2" lead='\0'; shift 2
+  case "$1" in *.xml) lead='\1' ;; *.json) lead='\2' ;; esac
   mkdir -p "$dir"
-  { printf '\0'; cat "$1"; [ $# -lt 2 ] || { printf '\377'; cat "$2"; }; } >"$dir/$name"
+  { printf "$lead"; cat "$1"; [ $# -lt 2 ] || { printf '\377'; cat "$2"; }; } >"$dir/$name"
 }
 for t in "${TARGETS[@]}"; do rm -rf "$B/corpus/$t" "$B/findings/$t"; done
-for f in "$D"/*.yml; do seed calibration "$(basename "$f" .yml)" "$f"; seed covariance "$(basename "$f" .yml)" "$f"; done
+for f in "$D"/*.yml "$S"/*.xml "$S"/*.json; do
+  n="$(basename "$f" | tr . _)"
+  seed calibration "$n" "$f"
+  seed covariance "$n" "$f"
+done
 seed calibration stereo_calib_pair "$D/stereo_calib_intrinsics.yml" "$D/stereo_calib_extrinsics.yml"
 seed calibration paper_rig_pair "$D/paper_rig_intrinsics.yml" "$D/paper_rig_extrinsics.yml"
+for e in xml json; do
+  seed calibration "stereo_calib_pair_$e" "$S/stereo_calib_intrinsics.$e" "$S/stereo_calib_extrinsics.$e"
+done
 for t in csvTable options; do mkdir -p "$B/corpus/$t"; cp fuzz/seeds/$t/* "$B/corpus/$t/"; done
 
 status=0

@@ -27,6 +27,13 @@ PY
 grep -q "^linear " "$WORK/rig.txt" && ! grep -qE " -?0\.00000( |$)" "$WORK/rig.txt" && grep -q "^point (0, 0, 2000) mm on paper-rig" "$WORK/rig.txt" \
   && pass "point table: significant digits, mm for a built-in system" || fail "point table: $(cat "$WORK/rig.txt")"
 check_json "$WORK/rig.json" && pass "paper-rig point" || fail "paper-rig point"
+# Monte Carlo's failed samples are in the table as in the JSON: near the pole of stereo_calib's first view
+# (r / r* ~ 0.998) a sigma_p of 3 px sends ~2% of the samples beyond the fold.
+"$TOOL" point --calib "$DATA/stereo_calib_intrinsics.yml,$DATA/stereo_calib_extrinsics.yml" --point 17.46,0,15 \
+  --sigma-p 3 --samples 20000 --method montecarlo --output "$WORK/pole.json" >"$WORK/pole.txt" 2>/dev/null
+failed=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["methods"]["montecarlo"]["failed"])' "$WORK/pole.json")
+[ "$failed" -gt 0 ] && grep -qx "montecarlo: 20000 samples, $failed failed" "$WORK/pole.txt" \
+  && pass "point table: Monte Carlo's $failed failed samples of 20000" || fail "point table, failed samples: $(cat "$WORK/pole.txt")"
 "$TOOL" point --calib paper-endoscope --point=-2,1,25 --sigma-p=0.3 --samples=20000 --output "$WORK/endo.json" >/dev/null
 check_json "$WORK/endo.json" && pass "paper-endoscope point" || fail "paper-endoscope point"
 "$TOOL" point --calib "$DATA/paper_rig.yml" --calib-cov --point 100,0,1500 --samples 20000 --method linear,montecarlo --output "$WORK/calib.yml" >/dev/null

@@ -98,7 +98,7 @@ int cmdDemo(int argc, char** argv)
             cv::Vec3d bias = sum / ok, sd;
             for (int a = 0; a < 3; ++a)
                 sd[a] = std::sqrt(std::max(0.0, (sq[a] - ok * bias[a] * bias[a]) / (ok - 1)));
-            std::cout << cv::format("%-28s %-9s %10.4f %10.4f %10.4f   %9.4f %9.4f %9.4f", label.c_str(),
+            std::cout << cv::format("%-28s %-9s %10.4g %10.4g %10.4g   %9.4g %9.4g %9.4g", label.c_str(),
                                     ok == Xh.rows ? "ok" : cv::format("%d fail", Xh.rows - ok).c_str(), bias[0],
                                     bias[1], bias[2], sd[0], sd[1], sd[2])
                       << "\n";

@@ -164,6 +164,12 @@ int cmdPoint(int argc, char** argv)
         std::cout << cv::format("%-11s %10.4g %10.4g %10.4g   %9.4g %9.4g %9.4g\n", r.first.c_str(), b[0], b[1], b[2], s[0],
                                 s[1], s[2]);
     }
+    // Monte Carlo's figures are over the samples T could triangulate: say how many it could not (the JSON's
+    // `failed`), since a share of them biases the figures towards the samples that remained.
+    for (const auto& r : results)
+        if (r.second.method == METHOD_MONTE_CARLO)
+            std::cout << cv::format("montecarlo: %d samples, %d failed\n", r.second.monteCarlo.numSamples,
+                                    r.second.monteCarlo.numFailed);
     if (opts.has("budget"))
         printBudget(std::cout, budget);
     return 0;

@@ -1025,6 +1025,40 @@ TEST(StereoUncertainty_Propagation, invalidDrawnCalibrationAndIllConditionedHave
     EXPECT_EQ(3, triangulated);  // 1e4, 1e5, 1e6 mm
 }
 
+// ill_conditioned is reached where one view's image error dwarfs the other's: with sigma = 1 px in view 1 and
+// s px in view 2, at (0, 0, 2000) mm the depth is resolved only through view 2, sigma_z / sigma_x ~ 1e-4 s, so the
+// normal matrix's reciprocal condition is ~(1e4 / s)^2: 1e-10 at s = 1e4 px (inside kMinRcond = 1e-12: ok, finite),
+// 1e-14 at s = 1e6 px (refused, where a pseudo-inverse would return a covariance with status ok). A batch row gets
+// the status and NaN, as any failed row.
+TEST(StereoUncertainty_Propagation, illConditionedNormalMatrixIsRefused)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Mat p = imagePointsOf(*rig, Vec3d(0, 0, 2000));
+    const Ptr<ErrorPropagator> lin = LinearizationPropagator::create();
+    for (const double s : {1e4, 1e6})
+    {
+        const Mat cov = Mat::diag((Mat_<double>(4, 1) << 1, 1, s * s, s * s));
+        const Ptr<Triangulator> tri = Triangulator::create(rig, cov);
+        Vec3d x;
+        ASSERT_EQ(STATUS_OK, tri->triangulatePoint(p.ptr<double>(), x)) << "s = " << s;  // T itself succeeds
+        const PointUncertainty u = lin->propagatePoint(tri, p, InputErrors());
+        Mat means, covs, status;
+        lin->propagateBatch(tri, p, InputErrors(), means, covs, noArray(), status);
+        if (s < 1e5)
+        {
+            ASSERT_EQ(STATUS_OK, u.status);
+            EXPECT_TRUE(checkRange(Mat(u.covariance)) && u.covariance(2, 2) > 1e6 * u.covariance(0, 0));
+            EXPECT_EQ(STATUS_OK, status.at<int>(0));
+        }
+        else
+        {
+            EXPECT_EQ(STATUS_ILL_CONDITIONED, u.status);
+            EXPECT_EQ(STATUS_ILL_CONDITIONED, status.at<int>(0));
+            EXPECT_TRUE(std::isnan(means.at<double>(0, 2)) && std::isnan(covs.at<double>(0, 8)));
+        }
+    }
+}
+
 TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
 {
     const Ptr<PinholeRigModel> rig = builtinModel("paper-rig").dynamicCast<PinholeRigModel>();

@@ -104,6 +104,60 @@ void replicateStandardErrors(const std::vector<Mat>& figures, MonteCarloStatisti
         }
 }
 
+/** The sampling basis: W (n x n) with W W^T = S, its columns the principal axes of S scaled by sqrt(lambda), the
+largest variance first (the leading coordinates of a Sobol sequence are its best distributed ones). The
+eigensolver's arbitrary choices are replaced by a convention, so that W, and every figure computed from the
+samples, is continuous in S: flipping one axis is another digital shift of its Sobol coordinate, a new draw of the
+result (a jump of the size of its sampling error), and rounding noise in S (an exact zero of either sign, a
+repeated eigenvalue split by 1e-16) decided it.
+- Each axis v points along the fixed weights t (t_a in (1, 2), distinct, incommensurate): t . v > 0.
+- Eigenvalues closer than kClusterGap lambda_max to their neighbour form a cluster, whose axes within its
+  eigenspace (which rounding turns arbitrarily) are replaced by the eigenvectors of t restricted to that space,
+  V_c^T diag(t) V_c (largest first, R): W_c = V_c Lambda_c^(1/2) R = S_c^(1/2) (V_c R), still W_c W_c^T =
+  V_c Lambda_c V_c^T. S_c^(1/2) (the cluster's part of S^(1/2)) and the axes V_c R depend on the eigenspace
+  only, which is continuous in S while the cluster stays kClusterGap lambda_max apart from the others.
+A perturbation dS now turns an axis by ~ |dS| / gap <= |dS| / (kClusterGap lambda_max); the one jump left is a
+gap crossing kClusterGap lambda_max itself. */
+Eigen::MatrixXd samplingBasis(const Eigen::VectorXd& lambda, const Eigen::MatrixXd& V)
+{
+    const double kClusterGap = 1e-8;
+    const int n = (int)lambda.size();
+    Eigen::VectorXd t(n);
+    for (int a = 0; a < n; ++a)  // 1 + frac((a + 1) / golden ratio)
+    {
+        const double f = (a + 1) * 0.6180339887498949;
+        t(a) = 1 + (f - std::floor(f));
+    }
+    const double lmax = std::max(0.0, lambda.maxCoeff());
+    Eigen::MatrixXd W(n, n);
+    // Eigen sorts the eigenvalues ascending: column n-1-a of V is the a-th largest.
+    for (int first = 0; first < n;)
+    {
+        int end = first + 1;
+        while (end < n && lambda(n - end) - lambda(n - 1 - end) <= kClusterGap * lmax)
+            ++end;
+        const int k = end - first;
+        Eigen::MatrixXd Vc(n, k);
+        Eigen::VectorXd sq(k);
+        for (int c = 0; c < k; ++c)
+        {
+            Vc.col(c) = V.col(n - 1 - first - c);
+            sq(c) = std::sqrt(std::max(0.0, lambda(n - 1 - first - c)));
+        }
+        Eigen::MatrixXd R = Eigen::MatrixXd::Identity(k, k);
+        if (k > 1)
+        {
+            const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> et(Vc.transpose() * t.asDiagonal() * Vc);
+            R = et.eigenvectors().rowwise().reverse();
+        }
+        const Eigen::MatrixXd axes = Vc * R, Wc = Vc * sq.asDiagonal() * R;
+        for (int c = 0; c < k; ++c)
+            W.col(first + c) = t.dot(axes.col(c)) < 0 ? Eigen::VectorXd(-Wc.col(c)) : Eigen::VectorXd(Wc.col(c));
+        first = end;
+    }
+    return W;
+}
+
 class PointSamplingPropagatorImpl CV_FINAL : public PointSamplingPropagator
 {
 public:
@@ -150,15 +204,12 @@ public:
             u.status = STATUS_NEGATIVE_VARIANCE;
             return u;
         }
-        Eigen::MatrixXd W = es.eigenvectors();  // y = mean + W z, z ~ N(0, I)
-        for (int a = 0; a < n; ++a)
-            W.col(a) *= std::sqrt(std::max(0.0, lambda(a)));
         u.pointSkewness = predictedPointSkewness(pts.mean, pts.nominalPoints, S);
         u.nonGaussianPoints = u.pointSkewness > params_.maxPointSkewness;
 
         // 2. Samples of the Gaussian through g only: y = mean + W z, z from R randomly shifted copies of the first
-        // K / R Sobol points (randomized quasi-Monte Carlo), the principal axes by decreasing variance (the
-        // leading coordinates of a Sobol sequence are its best distributed ones). Replicate r's shifts come
+        // K / R Sobol points (randomized quasi-Monte Carlo), along the principal axes by decreasing variance
+        // (samplingBasis(): continuous in S). Replicate r's shifts come
         // from a stream seeded with (seed, r), so every sample depends on (seed, its index) only, whatever
         // the threads.
         const int K = params_.numSamples, q = g.dims();
@@ -178,7 +229,7 @@ public:
             const uint64 hi = (unsigned)master.next();
             s = (hi << 32) | (unsigned)master.next();
         }
-        const Eigen::MatrixXd Wd = W.rowwise().reverse();  // column 0: the largest eigenvalue
+        const Eigen::MatrixXd Wd = samplingBasis(lambda, es.eigenvectors());  // y = mean + Wd z, z ~ N(0, I)
         const SobolLattice lattice(n);
         const Eigen::Map<const Eigen::VectorXd> mean(pts.mean.ptr<double>(), n);
         Mat Y(K, q, CV_64F);

@@ -192,6 +192,118 @@ TEST(StereoUncertainty_PointSampling, resultsDependOnTheSeedOnlyNotOnTheThreads)
     EXPECT_NE(a.mean, d.mean);
 }
 
+//! A point propagator that returns a given Gaussian of the points (for the sampling basis tests).
+class GivenGaussian CV_FINAL : public ErrorPropagator
+{
+public:
+    GivenGaussian(const Mat& mean, const Mat& cov, const Mat& nominal) : mean_(mean), cov_(cov), nominal_(nominal) {}
+    int method() const CV_OVERRIDE { return METHOD_UNSCENTED; }
+    FunctionUncertainty propagateFunction(const Ptr<Triangulator>&, InputArray, const InputErrors&, const PointFunction&,
+                                          const PropagationOptions&) const CV_OVERRIDE
+    {
+        FunctionUncertainty u;
+        u.method = METHOD_UNSCENTED;
+        u.mean = mean_.clone();
+        u.covariance = cov_.clone();
+        u.nominalPoints = nominal_.clone();
+        return u;
+    }
+
+private:
+    Mat mean_, cov_, nominal_;
+};
+
+//! |a - b| of every figure of two results, relative to b's sigma.
+double largestChange(const MeasurementUncertainty& a, const MeasurementUncertainty& b)
+{
+    return std::max({std::abs(a.mean - b.mean), std::abs(a.sigma - b.sigma), std::abs(a.interval.lower - b.interval.lower),
+                     std::abs(a.interval.upper - b.interval.upper)}) / b.sigma;
+}
+
+TEST(StereoUncertainty_PointSampling, aTinyChangeOfThePointsGaussianIsATinyChangeOfTheResult)
+{
+    // The samples follow the principal axes of the points' covariance S. An eigenvector's sign, and the axes
+    // inside a (nearly) repeated eigenvalue, are the eigensolver's arbitrary choice: rounding noise in S decided
+    // them, and flipping one axis is another digital shift of its Sobol coordinate, so the result jumped by its
+    // sampling error (0.5% of sigma on the rig's 100 mm x-segment at 1 m with calibration error, after a 1e-12
+    // change of the triangulation). The basis is now fixed by a convention: a tiny change of S must give a tiny
+    // change of every figure.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const std::vector<Vec3d> X = {Vec3d(-50, 0, 1000), Vec3d(50, 0, 1000)};
+    const Mat Xm = Mat(2, 3, CV_64F, (void*)X.data()).clone();
+    const Mat mean = Xm.reshape(1, 6).clone();
+    const InputErrors e = errorsOf(1.0);
+    const Ptr<Triangulator> tri = Triangulator::create(rig, e.imagePointCov);
+    const Mat P = imagePointsOf(*rig, X);
+    const auto run = [&](const Mat& S) {
+        const MeasurementUncertainty u = estimateMeasurementUncertainty(
+            PointSamplingPropagator::create(PointSamplingPropagator::Params(), makePtr<GivenGaussian>(mean, S, Xm)), tri,
+            SegmentLength::create(), P, e, Xm);
+        EXPECT_EQ(STATUS_OK, u.status);
+        return u;
+    };
+    // 1. The Gaussian of that segment (the UT's, rounded): y is uncorrelated with x and z, exactly in theory; the
+    // UT leaves rounding noise of either sign (~1e-20) there, which decided the sign of two axes.
+    const double s[6][6] = {{0.12379, 0, -0.61586, 0.0084420, 0, -0.12818},
+                            {0, 0.041452, 0, 0, 0.012150, 0},
+                            {-0.61586, 0, 4.8776, 0.0093759, 0, 1.3756},
+                            {0.0084420, 0, 0.0093759, 0.047935, 0, -0.15726},
+                            {0, 0.012150, 0, 0, 0.041245, 0},
+                            {-0.12818, 0, 1.3756, -0.15726, 0, 4.2945}};
+    const Mat S0 = Mat(6, 6, CV_64F, (void*)s).clone();
+    const MeasurementUncertainty r0 = run(S0);
+    for (const double noise : {2.5e-21, -4e-21, 1e-20, -1e-20})
+    {
+        Mat S = S0.clone();
+        for (const int i : {1, 4})
+            for (const int j : {0, 2, 3, 5})
+                S.at<double>(i, j) = S.at<double>(j, i) = noise * (1 + 0.1 * i - 0.07 * j);
+        EXPECT_LE(largestChange(run(S), r0), 1e-9) << "noise " << noise;
+    }
+    // 2. Two points with the same covariance, uncorrelated (a rig symmetric about the segment's centre, no
+    // calibration error): every eigenvalue is repeated, and a coupling of +-1e-15 turns the axes by 45 degrees.
+    Mat T0 = Mat::zeros(6, 6, CV_64F);
+    for (const int b : {0, 3})
+    {
+        T0.at<double>(b, b) = 0.26;
+        T0.at<double>(b + 1, b + 1) = 0.25;
+        T0.at<double>(b + 2, b + 2) = 234;
+        T0.at<double>(b, b + 2) = T0.at<double>(b + 2, b) = 3.2;
+    }
+    const MeasurementUncertainty t0 = run(T0);
+    for (const double c : {1e-15, -1e-15, 3e-14})
+    {
+        Mat T = T0.clone();
+        for (const int i : {0, 1, 2})
+            T.at<double>(i, i + 3) = T.at<double>(i + 3, i) = c * (i + 1);
+        EXPECT_LE(largestChange(run(T), t0), 1e-9) << "coupling " << c;
+    }
+}
+
+TEST(StereoUncertainty_PointSampling, aTinyChangeOfTheImagePointsIsATinyChangeOfTheResult)
+{
+    // The same through the UT: the rig's 100 mm x-segment at 1 m with calibration error, the image points moved
+    // by 1e-9 px (the points move by ~1e-12 of their depth, as an extra solver step would move them).
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const std::vector<Vec3d> X = {Vec3d(-50, 0, 1000), Vec3d(50, 0, 1000)};
+    const InputErrors e = errorsOf(1.0, su_test::rigCalibrationCov(*rig));
+    const Ptr<Triangulator> tri = Triangulator::create(rig, e.imagePointCov);
+    const Mat Xm = Mat(2, 3, CV_64F, (void*)X.data()).clone();
+    const Mat P0 = imagePointsOf(*rig, X);
+    const Ptr<ErrorPropagator> ps = pointSampling(4096);
+    const MeasurementUncertainty r0 = estimateMeasurementUncertainty(ps, tri, SegmentLength::create(), P0, e, Xm);
+    ASSERT_EQ(STATUS_OK, r0.status);
+    for (int k = 0; k < 8; ++k)
+    {
+        Mat P = P0.clone();
+        for (int i = 0; i < (int)P.total(); ++i)
+            P.at<double>(i) += 1e-9 * std::sin(1.0 + 7 * k + 3 * i);
+        const MeasurementUncertainty r = estimateMeasurementUncertainty(ps, tri, SegmentLength::create(), P, e, Xm);
+        ASSERT_EQ(STATUS_OK, r.status);
+        EXPECT_LE(largestChange(r, r0), 1e-6) << "perturbation " << k;
+    }
+}
+
 TEST(StereoUncertainty_PointSampling, pointSkewnessCheckPredictsTheMonteCarloSkewnessOfThePoint)
 {
     // One endoscope point at 40 mm, sigma_p = 1 px: the depth's skewness along the major axis, from 2*10^4 Monte

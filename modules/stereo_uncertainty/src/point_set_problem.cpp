@@ -181,6 +181,7 @@ PointSetProblem::PointSetProblem(const Ptr<Triangulator>& triangulator, InputArr
 
     cost_ = tri_->getCost();
     whiten_ = t.whiten ? *t.whiten : detail::whitener(tri_->getImagePointCov());
+    diagonalWhitener_ = isDiagonalWhitener(whiten_);
     triSettings_ = solverSettings(tri_->getParams());
     meanModel_ = biasedK ? model_->withParams(kMean_) : model_;
 
@@ -231,13 +232,14 @@ int PointSetProblem::evaluate(const double* p, const double* kActive, double* y,
     const ImageFormationModel* model = meanModel_.get();
     if (!active_.empty() && !(model = sample.at(kActive)))
         return STATUS_INVALID_CALIBRATION;
+    const CostWeights weights(cost_, whiten_, diagonalWhitener_);
     for (int j = 0; j < M_; ++j)
     {
         // T itself, from the midpoint of the sample's rays: the back-projections that T does anyway (they are
         // its check of the image points) make it free, and it is closer to the optimum than the nominal
         // estimate (2.1 instead of 3.2 Gauss-Newton steps per sample at 1 px on the paper rig).
         Vec3d x;
-        const int st = triangulatePointWith(*model, cost_, whiten_, triSettings_, p + 2 * N_ * j, x, 0);
+        const int st = triangulatePointWith(*model, weights, triSettings_, p + 2 * N_ * j, x, 0, sample.problem());
         if (st != STATUS_OK)
             return st;
         y[3 * j] = x[0];

@@ -100,27 +100,32 @@ private:
     // T as evaluate() runs it: the triangulator's cost, whitener and settings, once for all samples.
     int cost_ = COST_REPROJECTION;
     Mat whiten_;
+    bool diagonalWhitener_ = false;  // isDiagonalWhitener(whiten_)
     SolverSettings triSettings_;
     Ptr<ImageFormationModel> meanModel_;  // the model at k-bar + E[k - k-bar]
     Mat nominal_;
     int status_ = STATUS_OK;
 };
 
-/** The model at drawn calibrations, for one thread: a copy of the problem's model whose parameters are
-updated in place (the module's models, detail::InPlaceParams), or, for other models, rebuilt by withParams(); empty
-(no copy) when the problem draws no calibration parameter. */
+/** What evaluate() keeps for one thread from sample to sample: the model at drawn calibrations, a copy of the
+problem's model whose parameters are updated in place (the module's models, detail::InPlaceParams), or, for other
+models, rebuilt by withParams(); empty (no copy) when the problem draws no calibration parameter. And T's
+workspace, initialized anew for every point. */
 class PointSetProblem::CalibrationSample
 {
 public:
     explicit CalibrationSample(const PointSetProblem& problem);
     //! The model with the active entries kActive (the others at k-bar + bias); null where it is not a valid model.
     const ImageFormationModel* at(const double* kActive);
+    //! The triangulation workspace of this thread (triangulatePointWith()).
+    TriangulationProblem& problem() { return problem_; }
 
 private:
     const PointSetProblem& prob_;
     Ptr<ImageFormationModel> model_;
     InPlaceParams* inPlace_ = 0;  // model_ as an InPlaceParams (null for other models)
     std::vector<double> k_;
+    TriangulationProblem problem_;
 };
 
 /** The Monte Carlo seed of row `row` of ErrorPropagator::propagateBatch(): `seed` itself for row 0, otherwise a

@@ -37,6 +37,7 @@ public:
         cost_ = params.cost == COST_DEFAULT ? (model->hasExplicitForward() ? COST_REPROJECTION : COST_RAY_DISTANCE)
                                             : params.cost;
         whiten_ = detail::whitener(cov);
+        diagonalWhitener_ = detail::isDiagonalWhitener(whiten_);
         sqrtCov_ = detail::squareRoot(cov);
         settings_ = detail::solverSettings(params);
         second_ = dynamic_cast<const detail::ProjectionHessian*>(model.get());
@@ -50,7 +51,18 @@ public:
     String getDefaultName() const CV_OVERRIDE { return "StereoUncertainty.Triangulator"; }
 
     int triangulatePoint(const double* imagePoints, Vec3d& worldPoint,
-                         const Vec3d* initialGuess = 0) const CV_OVERRIDE;
+                         const Vec3d* initialGuess = 0) const CV_OVERRIDE
+    {
+        detail::TriangulationProblem problem;
+        return triangulatePointIn(problem, imagePoints, worldPoint, initialGuess);
+    }
+    //! triangulatePoint() with the caller's workspace (triangulate(): one per thread).
+    int triangulatePointIn(detail::TriangulationProblem& problem, const double* imagePoints, Vec3d& worldPoint,
+                           const Vec3d* initialGuess = 0) const
+    {
+        return detail::triangulatePointWith(*model_, detail::CostWeights(cost_, whiten_, diagonalWhitener_), settings_,
+                                            imagePoints, worldPoint, initialGuess, problem);
+    }
     void triangulate(InputArray imagePoints, OutputArray worldPoints, OutputArray status) const CV_OVERRIDE;
 
 private:
@@ -60,6 +72,7 @@ private:
     Params params_;
     Mat cov_;     // Sigma_p, 2N x 2N
     Mat whiten_;  // Lp^-1, 2N x 2N lower triangular
+    bool diagonalWhitener_;  // detail::isDiagonalWhitener(whiten_)
     const detail::ProjectionHessian* second_ = 0;  // model_ as a ProjectionHessian, or null
     Mat sqrtCov_;  // detail::squareRoot(cov_), the propagators' Lp
     detail::SolverSettings settings_;  // params_ with the criteria's defaults filled in
@@ -140,19 +153,19 @@ detail::SolverSettings detail::solverSettings(const Triangulator::Params& params
 //! Gauss-Newton steps tried after a fixed-size solve that acceptOptimum() refused as no_convergence.
 static const int kPolishSteps = 3;
 
-int detail::triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten,
+int detail::triangulatePointWith(const ImageFormationModel& model, const CostWeights& weights,
                                  const SolverSettings& params, const double* imagePoints, Vec3d& worldPoint,
-                                 const Vec3d* initialGuess)
+                                 const Vec3d* initialGuess, TriangulationProblem& problem)
 {
-    for (int i = 0; i < 2 * model.numViews(); ++i)
+    const int n2 = 2 * model.numViews();
+    for (int i = 0; i < n2; ++i)
         if (!std::isfinite(imagePoints[i]))
             return STATUS_INVALID_INPUT;
     if (initialGuess && !(std::isfinite((*initialGuess)[0]) && std::isfinite((*initialGuess)[1]) &&
                           std::isfinite((*initialGuess)[2])))
         return STATUS_INVALID_INPUT;
 
-    detail::TriangulationProblem problem;
-    const int st = problem.init(model, cost, whiten, imagePoints);
+    const int st = problem.init(model, weights, imagePoints);
     if (st != STATUS_OK)
         return st;
     Vec3d x0;
@@ -202,11 +215,6 @@ detail::TriangulatorInternals detail::triangulatorInternals(const Triangulator& 
 
 namespace {
 
-int TriangulatorImpl::triangulatePoint(const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess) const
-{
-    return detail::triangulatePointWith(*model_, cost_, whiten_, settings_, imagePoints, worldPoint, initialGuess);
-}
-
 void TriangulatorImpl::triangulate(InputArray imagePoints, OutputArray worldPoints, OutputArray status) const
 {
     const Mat P = detail::toPointMatrix(imagePoints, 2 * numViews_, "imagePoints");
@@ -221,10 +229,11 @@ void TriangulatorImpl::triangulate(InputArray imagePoints, OutputArray worldPoin
     }
     const double nan = std::numeric_limits<double>::quiet_NaN();
     parallel_for_(Range(0, m), [&](const Range& range) {
+        detail::TriangulationProblem problem;
         for (int i = range.start; i < range.end; ++i)
         {
             Vec3d x;
-            const int st = triangulatePoint(P.ptr<double>(i), x);
+            const int st = triangulatePointIn(problem, P.ptr<double>(i), x);
             for (int a = 0; a < 3; ++a)
                 X.at<double>(i, a) = st == STATUS_OK ? x[a] : nan;
             if (!S.empty())

@@ -8,42 +8,57 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-int TriangulationProblem::init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
+bool isDiagonalWhitener(const Mat& whiten)
+{
+    for (int a = 1; a < whiten.rows; ++a)
+        for (int b = 0; b < a; ++b)
+            if (whiten.at<double>(a, b) != 0)
+                return false;
+    return true;
+}
+
+int TriangulationProblem::init(const ImageFormationModel& model, const CostWeights& weights, const double* p,
                                bool withParamJacobians, bool backproject)
 {
+    const int cost = weights.cost;
     CV_DbgAssert(backproject || cost == COST_REPROJECTION);
+    CV_DbgAssert(weights.diagonal == isDiagonalWhitener(*weights.whiten));
     model_ = &model;
     cost_ = cost;
-    whiten_ = &whiten;
+    whiten_ = weights.whiten;
+    diagonalWhitener_ = weights.diagonal;
     p_ = p;
-    diagonalWhitener_ = true;  // W is lower triangular: diagonal when its strict lower part is zero
-    for (int a = 1; a < whiten.rows && diagonalWhitener_; ++a)
-        for (int b = 0; b < a && diagonalWhitener_; ++b)
-            diagonalWhitener_ = whiten.at<double>(a, b) == 0;
-    const int n = model.numViews(), np = model.numParams();
+    const int n = model.numViews();
     numViews_ = n;
     if (!backproject)
         return STATUS_OK;
     rays_.allocate(n);
-    const bool needJacobian = cost == COST_RAY_DISTANCE;
+    if (cost != COST_RAY_DISTANCE)
+    {
+        // The reprojection cost needs the rays only (the midpoint, inFrontOfAllViews()): no Jacobians.
+        for (int i = 0; i < n; ++i)
+        {
+            ViewRay& r = rays_[i];
+            r.dParams.clear();
+            const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), r, 0, 0);
+            if (st != STATUS_OK)
+                return st;
+        }
+        return STATUS_OK;
+    }
+    const int np = withParamJacobians ? model.numParams() : 0;
     for (int i = 0; i < n; ++i)
     {
         ViewRay& r = rays_[i];
-        Ray ray;
         Matx<double, 6, 2> J;
-        r.dParams.resize(withParamJacobians && needJacobian ? 6 * np : 0);
-        const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), ray, needJacobian ? &J : 0,
+        r.dParams.resize(6 * np);
+        const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), r, &J,
                                               r.dParams.empty() ? 0 : r.dParams.data());
         if (st != STATUS_OK)
             return st;
-        r.c = ray.c;
-        r.v = ray.v;
-        if (needJacobian)
-        {
-            r.Et = perpendicularBasis(r.v);
-            r.P = r.Et * J.get_minor<3, 2>(0, 0);
-            r.Q = r.Et * J.get_minor<3, 2>(3, 0);
-        }
+        r.Et = perpendicularBasis(r.v);
+        r.P = r.Et * J.get_minor<3, 2>(0, 0);
+        r.Q = r.Et * J.get_minor<3, 2>(3, 0);
     }
     return STATUS_OK;
 }

@@ -83,14 +83,27 @@ inline bool solveCholesky3(const Matx33d& A, const Vec3d& b, Vec3d& x)
     return true;
 }
 
-//! One view's ray for one observation, with what the ray-distance cost needs.
-struct ViewRay
+//! One view's ray (c, v) for one observation, with what the ray-distance cost needs.
+struct ViewRay : Ray
 {
-    Vec3d c, v;
     Matx23d Et;   //!< rows: an orthonormal basis of the plane perpendicular to v
     Matx22d P, Q; //!< E^T Jc and E^T Jv: d(beta)/d(p) = P - s Q
     std::vector<double> dParams;  //!< d(c, v)/dk, 6 x numParams row-major (only when asked for)
 };
+
+/** The weights of a triangulation cost as a caller holds them for many points: the (resolved, not COST_DEFAULT)
+cost, the whitener W = Lp^-1 (2N x 2N lower triangular; the caller keeps it) and whether W is diagonal
+(isDiagonalWhitener(), decided once instead of per point). */
+struct CostWeights
+{
+    CostWeights(int cost_, const Mat& whiten_, bool diagonal_) : cost(cost_), whiten(&whiten_), diagonal(diagonal_) {}
+    int cost;
+    const Mat* whiten;
+    bool diagonal;
+};
+
+//! Whether the lower-triangular whitener W is diagonal (its strict lower part zero: independent image coordinates).
+CV_EXPORTS bool isDiagonalWhitener(const Mat& whiten);
 
 //! Exported for the white-box tests of its derivatives (test_triangulation_solver.cpp); not a public API.
 class CV_EXPORTS TriangulationProblem
@@ -102,6 +115,13 @@ public:
     and inputJacobians() need none, midpoint() and inFrontOfAllViews() must not be called. Returns a #Status (the
     first back-projection failure). */
     int init(const ImageFormationModel& model, int cost, const Mat& whiten, const double* p,
+             bool withParamJacobians = false, bool backproject = true)
+    {
+        return init(model, CostWeights(cost, whiten, isDiagonalWhitener(whiten)), p, withParamJacobians, backproject);
+    }
+    /** The same with the weights' diagonality known. A problem may be initialized again and again (one per
+    thread for many points): every init() replaces all of the previous one. */
+    int init(const ImageFormationModel& model, const CostWeights& weights, const double* p,
              bool withParamJacobians = false, bool backproject = true);
 
     //! Least-squares closest point to all rays; STATUS_PARALLEL_RAYS when it is not determined.

@@ -60,11 +60,13 @@ struct SolverSettings
 };
 SolverSettings solverSettings(const Triangulator::Params& params);
 
-/** Triangulator::triangulatePoint() of a triangulator of `model` with the (resolved, not COST_DEFAULT) cost, the
-whitener W of its Sigma_p (whitener()) and params: for callers that triangulate with many models or
-parameter sets (the propagators' drawn calibrations) without a Triangulator for each. */
-int triangulatePointWith(const ImageFormationModel& model, int cost, const Mat& whiten, const SolverSettings& params,
-                         const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess);
+/** Triangulator::triangulatePoint() of a triangulator of `model` with the weights of its cost (the resolved cost
+and the whitener W of its Sigma_p, whitener()) and params: for callers that triangulate with many models or
+parameter sets (the propagators' drawn calibrations) without a Triangulator for each. `problem` is the
+caller's workspace, initialized anew for the point (one per thread, reused from point to point). */
+int triangulatePointWith(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
+                         const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess,
+                         TriangulationProblem& problem);
 
 /** What the module's Triangulator::create() computed once from its Sigma_p: Sigma_p itself, its whitener W
 (whitener()) and its square root (squareRoot()). All null for another implementation of Triangulator. */

@@ -115,11 +115,10 @@ private:
     double scale_;
 };
 
-//! cv::LMSolver from x0 (SOLVER_LMSOLVER); x is its result, not yet checked.
+//! cv::LMSolver from x0 (SOLVER_LMSOLVER), scale = 1 + |x0|; x is its result, not yet checked.
 int minimizeWithLMSolver(const detail::TriangulationProblem& problem, const detail::SolverSettings& params,
-                         const Vec3d& x0, Vec3d& x)
+                         const Vec3d& x0, double scale, Vec3d& x)
 {
-    const double scale = 1.0 + norm(x0);
     Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
     Mat param = Mat::zeros(3, 1, CV_64F);
     const int iters = LMSolver::create(cb, params.maxIterations, params.tolerance)->run(param);
@@ -173,16 +172,18 @@ int detail::triangulatePointWith(const ImageFormationModel& model, const CostWei
         x0 = *initialGuess;
     else if (problem.midpoint(x0) != STATUS_OK)
         return STATUS_PARALLEL_RAYS;
+    const double scale = 1.0 + norm(x0);
     Vec3d x;
     detail::NormalEquations eq;
     int solved;
     if (params.solver == SOLVER_FIXED_SIZE)
-        solved = detail::minimizeTriangulationCost(problem, x0, params.maxIterations, params.tolerance, x, eq);
-    else if ((solved = minimizeWithLMSolver(problem, params, x0, x)) == STATUS_OK && !detail::normalEquations(problem, x, eq))
+        solved = detail::minimizeTriangulationCost(problem, x0, scale, params.maxIterations, params.tolerance, x, eq);
+    else if ((solved = minimizeWithLMSolver(problem, params, x0, scale, x)) == STATUS_OK &&
+             !detail::normalEquations(problem, x, eq))
         solved = STATUS_NO_CONVERGENCE;
     if (solved != STATUS_OK)
         return solved;
-    int accepted = detail::acceptOptimum(problem, x0, x, eq);
+    int accepted = detail::acceptOptimum(problem, scale, x, eq);
     // Near a pole of a view's distortion (stereo_calib's first view at r / r* > 0.998) the projection's own rounding,
     // |dr_d/dr| ulp(r) fx, is far above the rounding the fixed-size solver's noise test assumes for a residual:
     // its ratios rho are noise there, it rejects the short steps and leaves on a damped one before the optimum,
@@ -197,7 +198,7 @@ int detail::triangulatePointWith(const ImageFormationModel& model, const CostWei
         x -= step;
         if (!detail::normalEquations(problem, x, eq))
             break;
-        accepted = detail::acceptOptimum(problem, x0, x, eq);
+        accepted = detail::acceptOptimum(problem, scale, x, eq);
     }
     if (accepted != STATUS_OK)
         return accepted;

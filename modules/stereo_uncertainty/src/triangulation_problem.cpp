@@ -123,7 +123,7 @@ bool TriangulationProblem::residual(const Vec3d& x, double* r, double* Rx) const
     return true;
 }
 
-bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, double A[6], Vec3d& g, double& c) const
+bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, Matx33d& A, Vec3d& g, double& c) const
 {
     CV_DbgAssert(diagonalReprojection());
     const int n = numViews_, ld = 2 * n + 1;
@@ -145,7 +145,7 @@ bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, d
             cc += ra * ra;
         }
     }
-    A[0] = a00; A[1] = a01; A[2] = a02; A[3] = a11; A[4] = a12; A[5] = a22;
+    A = Matx33d(a00, a01, a02, a01, a11, a12, a02, a12, a22);
     g = Vec3d(g0, g1, g2);
     c = cc;
     return true;

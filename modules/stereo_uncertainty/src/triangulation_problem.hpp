@@ -134,10 +134,10 @@ public:
     bool residual(const Vec3d& x, double* r, double* Rx) const;
 
     /** For the reprojection cost with a diagonal W (independent image coordinates) only, see
-    diagonalReprojection(): A = Rx^T Rx (upper triangle a00 a01 a02 a11 a12 a22), g = Rx^T r and c = |r|^2 at x in one
+    diagonalReprojection(): A = Rx^T Rx (symmetric, from its upper triangle), g = Rx^T r and c = |r|^2 at x in one
     pass over the views, without residual()'s buffers: the same products and sums in the same order as
     residual() and their accumulation row by row, so the same values. False where the cost is undefined. */
-    bool diagonalReprojectionNormalEquations(const Vec3d& x, double A[6], Vec3d& g, double& c) const;
+    bool diagonalReprojectionNormalEquations(const Vec3d& x, Matx33d& A, Vec3d& g, double& c) const;
     //! Whether diagonalReprojectionNormalEquations() applies.
     bool diagonalReprojection() const { return cost_ == COST_REPROJECTION && diagonalWhitener_; }
 

@@ -10,13 +10,7 @@ namespace detail {
 bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
 {
     if (problem.diagonalReprojection())
-    {
-        double a[6];
-        if (!problem.diagonalReprojectionNormalEquations(x, a, eq.g, eq.cost))
-            return false;
-        eq.A = Matx33d(a[0], a[1], a[2], a[1], a[3], a[4], a[2], a[4], a[5]);
-        return std::isfinite(eq.cost);
-    }
+        return problem.diagonalReprojectionNormalEquations(x, eq.A, eq.g, eq.cost) && std::isfinite(eq.cost);
     const int n2 = 2 * problem.numViews();
     AutoBuffer<double, 4 * 2 * kFixedSolverStackViews> buf(4 * n2);
     double *r = buf.data(), *J = r + n2;
@@ -47,13 +41,14 @@ static double costRoundingNoise(double cost, int n2)
     return 2 * std::sqrt(n2 * cost) * kResidualRounding + n2 * kResidualRounding * kResidualRounding;
 }
 
-int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, int maxIterations,
+int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, double scale, int maxIterations,
                               double tolerance, Vec3d& x, NormalEquations& eq)
 {
+    CV_DbgAssert(scale == 1.0 + norm(x0));
     x = x0;
     if (!normalEquations(problem, x, eq))
         return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;
-    const double scale = 1.0 + norm(x0), stepTolerance = tolerance * scale;
+    const double stepTolerance = tolerance * scale;
     const double kShortStep = 1e-6;  // of 1 + |x0|: 2 um at 2 m
     // Damping at which a step is Gauss-Newton's to 1e-5 relative: only such steps extrapolate the contraction.
     const double kGaussNewtonMu = 1e-5;
@@ -116,12 +111,12 @@ int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& 
     return STATUS_OK;
 }
 
-int acceptOptimum(const TriangulationProblem& problem, const Vec3d& x0, const Vec3d& x, const NormalEquations& eq)
+int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d& x, const NormalEquations& eq)
 {
     Vec3d step;
     if (!solveCholesky3(eq.A, eq.g, step))
         return STATUS_PARALLEL_RAYS;
-    if (!(norm(step, NORM_INF) <= kAcceptStep * (1.0 + norm(x0))))
+    if (!(norm(step, NORM_INF) <= kAcceptStep * scale))
         return STATUS_NO_CONVERGENCE;
     if (!problem.inFrontOfAllViews(x))
         return STATUS_BEHIND_VIEW;

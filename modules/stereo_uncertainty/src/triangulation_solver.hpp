@@ -39,17 +39,17 @@ struct NormalEquations
 //! The normal equations at x; false where the cost is undefined there (see TriangulationProblem::residual).
 bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq);
 
-/** Minimizes |r(x)|^2 from x0 (see the file comment). Stops when the step, or the next one extrapolated from
+/** Minimizes |r(x)|^2 from x0 (see the file comment); `scale` is 1 + |x0| (the caller's, for acceptOptimum() too). Stops when the step, or the next one extrapolated from
 the contraction of the last two, is at most tolerance (1 + |x0|) (mm), or after maxIterations trial steps (accepted or not). On success x is the last accepted point (plus
 the final step below the tolerance) and eq the normal equations at the last accepted point. Returns STATUS_OK, or, when the cost is undefined at x0 itself,
 STATUS_BEHIND_VIEW (reprojection cost) or STATUS_NO_CONVERGENCE (ray-distance cost). */
-int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, int maxIterations,
+int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, double scale, int maxIterations,
                               double tolerance, Vec3d& x, NormalEquations& eq);
 
 /** The acceptance test of an optimum x with normal equations eq at it, for either solver: the Gauss-Newton
-step A^-1 g at the last evaluated point is at most kAcceptStep (1 + |x0|) mm and x lies in front of every view. Returns STATUS_OK,
+step A^-1 g at the last evaluated point is at most kAcceptStep * scale mm (scale = 1 + |x0|) and x lies in front of every view. Returns STATUS_OK,
 STATUS_PARALLEL_RAYS (A not positive definite), STATUS_NO_CONVERGENCE or STATUS_BEHIND_VIEW. */
-int acceptOptimum(const TriangulationProblem& problem, const Vec3d& x0, const Vec3d& x, const NormalEquations& eq);
+int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d& x, const NormalEquations& eq);
 
 //! Triangulator::Params as the solvers use them: the #TriangulationSolver, and the criteria with their defaults filled in.
 struct SolverSettings

@@ -3,10 +3,9 @@
 //
 // Optimal triangulation, the algorithm T of Gorevoy et al. 2018, eq. (3)-(7).
 //
-// The costs are the whitened residuals of triangulation_problem.hpp, minimized by the fixed-size solver of
-// triangulation_solver.hpp or by cv::LMSolver. For LMSolver the unknown is scaled, x = x0 + scale * xi with
-// scale = 1 + |x0|, so that its step tolerance is relative to the distance of the point, as the fixed-size
-// solver's is.
+// The Triangulator: its parameters, its Sigma_p's whitener and square root computed once, and its batch call.
+// T itself, one point with the whitened costs of triangulation_problem.hpp minimized by the fixed-size solver
+// or by cv::LMSolver, is detail::triangulatePointWith() (triangulation_solver.cpp).
 #include "precomp.hpp"
 #include "array_utils.hpp"
 #include "triangulation_problem.hpp"
@@ -78,66 +77,6 @@ private:
     detail::SolverSettings settings_;  // params_ with the criteria's defaults filled in
 };
 
-//! The problem's residual as cv::LMSolver wants it, in scaled coordinates x = x0 + scale * param.
-class CostCallback CV_FINAL : public LMSolver::Callback
-{
-public:
-    CostCallback(const detail::TriangulationProblem& problem, const Vec3d& x0, double scale)
-        : problem_(problem), x0_(x0), scale_(scale)
-    {}
-
-    Vec3d point(const Mat& param) const
-    {
-        const double* q = param.ptr<double>();
-        return x0_ + scale_ * Vec3d(q[0], q[1], q[2]);
-    }
-
-    bool compute(InputArray param, OutputArray err, OutputArray J) const CV_OVERRIDE
-    {
-        const int n2 = 2 * problem_.numViews();
-        err.create(n2, 1, CV_64F);
-        Mat r = err.getMat(), Rx;
-        if (J.needed())
-        {
-            J.create(n2, 3, CV_64F);
-            Rx = J.getMat();
-        }
-        if (!problem_.residual(point(param.getMat()), r.ptr<double>(), Rx.empty() ? 0 : Rx.ptr<double>()))
-            return false;
-        if (!Rx.empty())
-            Rx *= scale_;
-        return true;
-    }
-
-private:
-    const detail::TriangulationProblem& problem_;
-    Vec3d x0_;
-    double scale_;
-};
-
-//! cv::LMSolver from x0 (SOLVER_LMSOLVER), scale = 1 + |x0|; x is its result, not yet checked.
-int minimizeWithLMSolver(const detail::TriangulationProblem& problem, const detail::SolverSettings& params,
-                         const Vec3d& x0, double scale, Vec3d& x)
-{
-    Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
-    Mat param = Mat::zeros(3, 1, CV_64F);
-    const int iters = LMSolver::create(cb, params.maxIterations, params.tolerance)->run(param);
-    if (iters < 0 && iters != -params.maxIterations)
-        return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
-    // LMSolver also stops on a tiny damped step far from the optimum, or after maxIterations: the caller checks
-    // the Gauss-Newton step at the result. It stops too on a relative change of the cost below the tolerance,
-    // which the cost's rounding noise (~1e-12 relative) reaches up to ~1e-5 mm short of the optimum on the
-    // paper rig; one Gauss-Newton step from there, when it is as short as the caller accepts, closes that gap
-    // (the fixed-size solver ends at the optimum to ~1e-12 mm by itself).
-    x = cb->point(param);
-    detail::NormalEquations eq;
-    Vec3d step;
-    if (detail::normalEquations(problem, x, eq) && detail::solveCholesky3(eq.A, -eq.g, step) &&
-        norm(step, NORM_INF) <= detail::kAcceptStep * scale)
-        x += step;
-    return STATUS_OK;
-}
-
 }  // namespace
 
 detail::SolverSettings detail::solverSettings(const Triangulator::Params& params)
@@ -147,63 +86,6 @@ detail::SolverSettings detail::solverSettings(const Triangulator::Params& params
     s.maxIterations = (params.criteria.type & TermCriteria::COUNT) ? params.criteria.maxCount : kDefaultMaxIterations;
     s.tolerance = (params.criteria.type & TermCriteria::EPS) ? params.criteria.epsilon : kDefaultStepTolerance;
     return s;
-}
-
-//! Gauss-Newton steps tried after a fixed-size solve that acceptOptimum() refused as no_convergence.
-static const int kPolishSteps = 3;
-
-int detail::triangulatePointWith(const ImageFormationModel& model, const CostWeights& weights,
-                                 const SolverSettings& params, const double* imagePoints, Vec3d& worldPoint,
-                                 const Vec3d* initialGuess, TriangulationProblem& problem)
-{
-    const int n2 = 2 * model.numViews();
-    for (int i = 0; i < n2; ++i)
-        if (!std::isfinite(imagePoints[i]))
-            return STATUS_INVALID_INPUT;
-    if (initialGuess && !(std::isfinite((*initialGuess)[0]) && std::isfinite((*initialGuess)[1]) &&
-                          std::isfinite((*initialGuess)[2])))
-        return STATUS_INVALID_INPUT;
-
-    const int st = problem.init(model, weights, imagePoints);
-    if (st != STATUS_OK)
-        return st;
-    Vec3d x0;
-    if (initialGuess)
-        x0 = *initialGuess;
-    else if (problem.midpoint(x0) != STATUS_OK)
-        return STATUS_PARALLEL_RAYS;
-    const double scale = 1.0 + norm(x0);
-    Vec3d x;
-    detail::NormalEquations eq;
-    int solved;
-    if (params.solver == SOLVER_FIXED_SIZE)
-        solved = detail::minimizeTriangulationCost(problem, x0, scale, params.maxIterations, params.tolerance, x, eq);
-    else if ((solved = minimizeWithLMSolver(problem, params, x0, scale, x)) == STATUS_OK &&
-             !detail::normalEquations(problem, x, eq))
-        solved = STATUS_NO_CONVERGENCE;
-    if (solved != STATUS_OK)
-        return solved;
-    int accepted = detail::acceptOptimum(problem, scale, x, eq);
-    // Near a pole of a view's distortion (stereo_calib's first view at r / r* > 0.998) the projection's own rounding,
-    // |dr_d/dr| ulp(r) fx, is far above the rounding the fixed-size solver's noise test assumes for a residual:
-    // its ratios rho are noise there, it rejects the short steps and leaves on a damped one before the optimum,
-    // which acceptOptimum() then refuses (0.25% of 1-px samples at (17.46, 0, 15), all of which cv::LMSolver
-    // solves). Undamped Gauss-Newton steps from there reach it; the result must pass the same acceptance.
-    // Only points that failed as no_convergence take this: every other result is unchanged.
-    for (int k = 0; k < kPolishSteps && accepted == STATUS_NO_CONVERGENCE && params.solver == SOLVER_FIXED_SIZE; ++k)
-    {
-        Vec3d step;
-        if (!detail::solveCholesky3(eq.A, eq.g, step))
-            break;
-        x -= step;
-        if (!detail::normalEquations(problem, x, eq))
-            break;
-        accepted = detail::acceptOptimum(problem, scale, x, eq);
-    }
-    if (accepted != STATUS_OK)
-        return accepted;
-    worldPoint = x;
-    return STATUS_OK;
 }
 
 detail::TriangulatorInternals detail::triangulatorInternals(const Triangulator& triangulator)

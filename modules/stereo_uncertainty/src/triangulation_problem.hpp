@@ -29,6 +29,7 @@
 #include "opencv2/stereo_uncertainty/models.hpp"
 #include "opencv2/stereo_uncertainty/triangulation.hpp"
 #include "projection_hessian.hpp"
+#include "ray_geometry.hpp"
 
 namespace cv {
 namespace stereo_uncertainty {
@@ -185,6 +186,100 @@ private:
     int numViews_ = 0;
     AutoBuffer<ViewRay, 4> rays_;  // on the stack for up to 4 views: no allocation per point
 };
+
+// The members on T's path per point, inline (CV_ALWAYS_INLINE) into it: without the calls' register saves and
+// argument passing, ~4% of a Monte Carlo sample's instructions. The same code and so the same values.
+
+CV_ALWAYS_INLINE int TriangulationProblem::init(const ImageFormationModel& model, const CostWeights& weights,
+                                                 const double* p, bool withParamJacobians, bool backproject)
+{
+    const int cost = weights.cost;
+    CV_DbgAssert(backproject || cost == COST_REPROJECTION);
+    CV_DbgAssert(weights.diagonal == isDiagonalWhitener(*weights.whiten));
+    model_ = &model;
+    cost_ = cost;
+    whiten_ = weights.whiten;
+    diagonalWhitener_ = weights.diagonal;
+    p_ = p;
+    const int n = model.numViews();
+    numViews_ = n;
+    if (!backproject)
+        return STATUS_OK;
+    rays_.allocate(n);
+    if (cost != COST_RAY_DISTANCE)
+    {
+        // The reprojection cost needs the rays only (the midpoint, inFrontOfAllViews()): no Jacobians.
+        for (int i = 0; i < n; ++i)
+        {
+            ViewRay& r = rays_[i];
+            r.dParams.clear();
+            const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), r, 0, 0);
+            if (st != STATUS_OK)
+                return st;
+        }
+        return STATUS_OK;
+    }
+    const int np = withParamJacobians ? model.numParams() : 0;
+    for (int i = 0; i < n; ++i)
+    {
+        ViewRay& r = rays_[i];
+        Matx<double, 6, 2> J;
+        r.dParams.resize(6 * np);
+        const int st = model.backprojectPoint(i, Vec2d(p[2 * i], p[2 * i + 1]), r, &J,
+                                              r.dParams.empty() ? 0 : r.dParams.data());
+        if (st != STATUS_OK)
+            return st;
+        r.Et = perpendicularBasis(r.v);
+        r.P = r.Et * J.get_minor<3, 2>(0, 0);
+        r.Q = r.Et * J.get_minor<3, 2>(3, 0);
+    }
+    return STATUS_OK;
+}
+
+CV_ALWAYS_INLINE int TriangulationProblem::midpoint(Vec3d& x) const
+{
+    ClosestPointToRays closest;
+    for (int i = 0; i < numViews_; ++i)
+        closest.add(rays_[i].c, rays_[i].v);
+    return closest.solve(x) ? STATUS_OK : STATUS_PARALLEL_RAYS;
+}
+
+CV_ALWAYS_INLINE bool TriangulationProblem::diagonalReprojectionNormalEquations(const Vec3d& x, Matx33d& A, Vec3d& g,
+                                                                                double& c) const
+{
+    CV_DbgAssert(diagonalReprojection());
+    const int n = numViews_, ld = 2 * n + 1;
+    const double* w = whiten_->ptr<double>();
+    double a00 = 0, a01 = 0, a02 = 0, a11 = 0, a12 = 0, a22 = 0, g0 = 0, g1 = 0, g2 = 0, cc = 0;
+    for (int i = 0; i < n; ++i)
+    {
+        Vec2d proj;
+        Matx23d dy;
+        if (model_->projectPoint(i, x, proj, &dy) != STATUS_OK)
+            return false;
+        for (int a = 0; a < 2; ++a)
+        {
+            const double wa = w[(2 * i + a) * ld], ra = wa * (proj[a] - p_[2 * i + a]);
+            const double j0 = wa * dy(a, 0), j1 = wa * dy(a, 1), j2 = wa * dy(a, 2);
+            a00 += j0 * j0; a01 += j0 * j1; a02 += j0 * j2;
+            a11 += j1 * j1; a12 += j1 * j2; a22 += j2 * j2;
+            g0 += j0 * ra; g1 += j1 * ra; g2 += j2 * ra;
+            cc += ra * ra;
+        }
+    }
+    A = Matx33d(a00, a01, a02, a01, a11, a12, a02, a12, a22);
+    g = Vec3d(g0, g1, g2);
+    c = cc;
+    return true;
+}
+
+CV_ALWAYS_INLINE bool TriangulationProblem::inFrontOfAllViews(const Vec3d& x) const
+{
+    for (int i = 0; i < numViews_; ++i)
+        if (!(rays_[i].v.dot(x - rays_[i].c) > 0))
+            return false;
+    return true;
+}
 
 }  // namespace detail
 }  // namespace stereo_uncertainty

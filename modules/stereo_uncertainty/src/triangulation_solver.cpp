@@ -7,7 +7,8 @@ namespace cv {
 namespace stereo_uncertainty {
 namespace detail {
 
-bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
+//! normalEquations(), inline into the solver.
+static CV_ALWAYS_INLINE bool normalEquationsAt(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
 {
     if (problem.diagonalReprojection())
         return problem.diagonalReprojectionNormalEquations(x, eq.A, eq.g, eq.cost) && std::isfinite(eq.cost);
@@ -31,6 +32,11 @@ bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, Normal
     return std::isfinite(c);
 }
 
+bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq)
+{
+    return normalEquationsAt(problem, x, eq);
+}
+
 /** Rounding noise of the cost |r|^2 (whitened residuals r, n2 of them): each residual carries an absolute
 rounding error of about kResidualRounding (eps |pixel| / sigma_p = 1.1e-16 * 1e4 px / 0.01 px ~ 1e-10 at the
 worst), so the difference of two costs is uncertain by 2 sum|r_a| delta + n2 delta^2, at most
@@ -41,12 +47,19 @@ static double costRoundingNoise(double cost, int n2)
     return 2 * std::sqrt(n2 * cost) * kResidualRounding + n2 * kResidualRounding * kResidualRounding;
 }
 
-int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, double scale, int maxIterations,
-                              double tolerance, Vec3d& x, NormalEquations& eq)
+/** Minimizes |r(x)|^2 from x0 (see the file comment of triangulation_solver.hpp); `scale` is 1 + |x0|. Stops when
+the step, or the next one extrapolated from the contraction of the last two, is at most tolerance * scale (mm),
+or after maxIterations trial steps (accepted or not). On success x is the last accepted point (plus the final
+step below the tolerance) and eq the normal equations at the last accepted point. Returns STATUS_OK, or, when the
+cost is undefined at x0 itself, STATUS_BEHIND_VIEW (reprojection cost) or STATUS_NO_CONVERGENCE (ray-distance
+cost). */
+static CV_ALWAYS_INLINE int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, double scale,
+                                                      int maxIterations, double tolerance, Vec3d& x,
+                                                      NormalEquations& eq)
 {
     CV_DbgAssert(scale == 1.0 + norm(x0));
     x = x0;
-    if (!normalEquations(problem, x, eq))
+    if (!normalEquationsAt(problem, x, eq))
         return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;
     const double stepTolerance = tolerance * scale;
     const double kShortStep = 1e-6;  // of 1 + |x0|: 2 um at 2 m
@@ -86,7 +99,7 @@ int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& 
         const Vec3d xn = x + h;
         // Predicted decrease of |r|^2 by the linear model: -(2 g^T h + h^T A h) (positive for h != 0).
         const double predicted = -(2 * eq.g.dot(h) + h.dot(eq.A * h));
-        const bool defined = normalEquations(problem, xn, trial);
+        const bool defined = normalEquationsAt(problem, xn, trial);
         const double rho = defined && predicted > 0 ? (eq.cost - trial.cost) / predicted : -1;
         // Near the optimum the decrease of the cost falls below its rounding noise and rho is noise: there a
         // short step (kShortStep of the distance, where the quadratic model is exact to far below the noise) is
@@ -111,7 +124,12 @@ int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& 
     return STATUS_OK;
 }
 
-int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d& x, const NormalEquations& eq)
+/** The acceptance test of an optimum x with normal equations eq at it, for either solver: the Gauss-Newton step
+A^-1 g at the last evaluated point is at most kAcceptStep * scale mm (scale = 1 + |x0|) and x lies in front of
+every view. Returns STATUS_OK, STATUS_PARALLEL_RAYS (A not positive definite), STATUS_NO_CONVERGENCE or
+STATUS_BEHIND_VIEW. */
+static CV_ALWAYS_INLINE int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d& x,
+                                          const NormalEquations& eq)
 {
     Vec3d step;
     if (!solveCholesky3(eq.A, eq.g, step))
@@ -120,6 +138,131 @@ int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d
         return STATUS_NO_CONVERGENCE;
     if (!problem.inFrontOfAllViews(x))
         return STATUS_BEHIND_VIEW;
+    return STATUS_OK;
+}
+
+// ---- cv::LMSolver (SOLVER_LMSOLVER) -------------------------------------------------------------------
+
+namespace {
+
+//! The problem's residual as cv::LMSolver wants it, in scaled coordinates x = x0 + scale * param.
+class CostCallback CV_FINAL : public LMSolver::Callback
+{
+public:
+    CostCallback(const TriangulationProblem& problem, const Vec3d& x0, double scale)
+        : problem_(problem), x0_(x0), scale_(scale)
+    {}
+
+    Vec3d point(const Mat& param) const
+    {
+        const double* q = param.ptr<double>();
+        return x0_ + scale_ * Vec3d(q[0], q[1], q[2]);
+    }
+
+    bool compute(InputArray param, OutputArray err, OutputArray J) const CV_OVERRIDE
+    {
+        const int n2 = 2 * problem_.numViews();
+        err.create(n2, 1, CV_64F);
+        Mat r = err.getMat(), Rx;
+        if (J.needed())
+        {
+            J.create(n2, 3, CV_64F);
+            Rx = J.getMat();
+        }
+        if (!problem_.residual(point(param.getMat()), r.ptr<double>(), Rx.empty() ? 0 : Rx.ptr<double>()))
+            return false;
+        if (!Rx.empty())
+            Rx *= scale_;
+        return true;
+    }
+
+private:
+    const TriangulationProblem& problem_;
+    Vec3d x0_;
+    double scale_;
+};
+
+}  // namespace
+
+//! cv::LMSolver from x0 (SOLVER_LMSOLVER), scale = 1 + |x0|; x is its result, not yet checked.
+static int minimizeWithLMSolver(const TriangulationProblem& problem, const SolverSettings& params, const Vec3d& x0,
+                                double scale, Vec3d& x)
+{
+    Ptr<CostCallback> cb = makePtr<CostCallback>(problem, x0, scale);
+    Mat param = Mat::zeros(3, 1, CV_64F);
+    const int iters = LMSolver::create(cb, params.maxIterations, params.tolerance)->run(param);
+    if (iters < 0 && iters != -params.maxIterations)
+        return problem.cost() == COST_REPROJECTION ? STATUS_BEHIND_VIEW : STATUS_NO_CONVERGENCE;  // the cost became undefined
+    // LMSolver also stops on a tiny damped step far from the optimum, or after maxIterations: the caller checks
+    // the Gauss-Newton step at the result. It stops too on a relative change of the cost below the tolerance,
+    // which the cost's rounding noise (~1e-12 relative) reaches up to ~1e-5 mm short of the optimum on the
+    // paper rig; one Gauss-Newton step from there, when it is as short as the caller accepts, closes that gap
+    // (the fixed-size solver ends at the optimum to ~1e-12 mm by itself).
+    x = cb->point(param);
+    NormalEquations eq;
+    Vec3d step;
+    if (normalEquations(problem, x, eq) && solveCholesky3(eq.A, -eq.g, step) &&
+        norm(step, NORM_INF) <= kAcceptStep * scale)
+        x += step;
+    return STATUS_OK;
+}
+
+// ---- T ---------------------------------------------------------------------------------------------
+
+//! Gauss-Newton steps tried after a fixed-size solve that acceptOptimum() refused as no_convergence.
+static const int kPolishSteps = 3;
+
+int triangulatePointWith(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
+                         const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess,
+                         TriangulationProblem& problem)
+{
+    const int n2 = 2 * model.numViews();
+    for (int i = 0; i < n2; ++i)
+        if (!std::isfinite(imagePoints[i]))
+            return STATUS_INVALID_INPUT;
+    if (initialGuess && !(std::isfinite((*initialGuess)[0]) && std::isfinite((*initialGuess)[1]) &&
+                          std::isfinite((*initialGuess)[2])))
+        return STATUS_INVALID_INPUT;
+
+    const int st = problem.init(model, weights, imagePoints);
+    if (st != STATUS_OK)
+        return st;
+    Vec3d x0;
+    if (initialGuess)
+        x0 = *initialGuess;
+    else if (problem.midpoint(x0) != STATUS_OK)
+        return STATUS_PARALLEL_RAYS;
+    const double scale = 1.0 + norm(x0);
+    Vec3d x;
+    NormalEquations eq;
+    int solved;
+    if (params.solver == SOLVER_FIXED_SIZE)
+        solved = minimizeTriangulationCost(problem, x0, scale, params.maxIterations, params.tolerance, x, eq);
+    else if ((solved = minimizeWithLMSolver(problem, params, x0, scale, x)) == STATUS_OK &&
+             !normalEquations(problem, x, eq))
+        solved = STATUS_NO_CONVERGENCE;
+    if (solved != STATUS_OK)
+        return solved;
+    int accepted = acceptOptimum(problem, scale, x, eq);
+    // Near a pole of a view's distortion (stereo_calib's first view at r / r* > 0.998) the projection's own rounding,
+    // |dr_d/dr| ulp(r) fx, is far above the rounding the fixed-size solver's noise test assumes for a residual:
+    // its ratios rho are noise there, it rejects the short steps and leaves on a damped one before the optimum,
+    // which acceptOptimum() then refuses (0.25% of 1-px samples at (17.46, 0, 15), all of which cv::LMSolver
+    // solves). Undamped Gauss-Newton steps from there reach it; the result must pass the same acceptance.
+    // Only points that failed as no_convergence take this: every other result is unchanged.
+    for (int k = 0; k < kPolishSteps && accepted == STATUS_NO_CONVERGENCE && params.solver == SOLVER_FIXED_SIZE; ++k)
+    {
+        Vec3d step;
+        if (!solveCholesky3(eq.A, eq.g, step))
+            break;
+        x -= step;
+        if (!normalEquations(problem, x, eq))
+            break;
+        accepted = acceptOptimum(problem, scale, x, eq);
+    }
+    if (accepted != STATUS_OK)
+        return accepted;
+    worldPoint = x;
     return STATUS_OK;
 }
 

@@ -1,7 +1,9 @@
 // This file is part of the stereo_uncertainty module, an OpenCV contrib-style module.
 // It is subject to the license terms in the LICENSE file found in the top-level directory.
 //
-// The fixed-size inner solver of the triangulation costs (eq. 4 and eq. 6 of Gorevoy et al. 2018):
+// T for one point, detail::triangulatePointWith(): the triangulation costs (eq. 4 and eq. 6 of Gorevoy et al.
+// 2018) minimized from the midpoint of the rays by cv::LMSolver or by the fixed-size inner solver, and one
+// acceptance test of the optimum for both. The fixed-size solver:
 // Levenberg-Marquardt on the whitened residual r(x) of a TriangulationProblem, whose unknown is one world
 // point, so that the normal equations are 3x3 (Matx33d, solved by cv::solve's DECOMP_CHOLESKY kernel) and the residual and
 // its Jacobian (2N and 2N x 3 values) live in stack buffers: no heap allocation per point for up to
@@ -38,18 +40,6 @@ struct NormalEquations
 
 //! The normal equations at x; false where the cost is undefined there (see TriangulationProblem::residual).
 bool normalEquations(const TriangulationProblem& problem, const Vec3d& x, NormalEquations& eq);
-
-/** Minimizes |r(x)|^2 from x0 (see the file comment); `scale` is 1 + |x0| (the caller's, for acceptOptimum() too). Stops when the step, or the next one extrapolated from
-the contraction of the last two, is at most tolerance (1 + |x0|) (mm), or after maxIterations trial steps (accepted or not). On success x is the last accepted point (plus
-the final step below the tolerance) and eq the normal equations at the last accepted point. Returns STATUS_OK, or, when the cost is undefined at x0 itself,
-STATUS_BEHIND_VIEW (reprojection cost) or STATUS_NO_CONVERGENCE (ray-distance cost). */
-int minimizeTriangulationCost(const TriangulationProblem& problem, const Vec3d& x0, double scale, int maxIterations,
-                              double tolerance, Vec3d& x, NormalEquations& eq);
-
-/** The acceptance test of an optimum x with normal equations eq at it, for either solver: the Gauss-Newton
-step A^-1 g at the last evaluated point is at most kAcceptStep * scale mm (scale = 1 + |x0|) and x lies in front of every view. Returns STATUS_OK,
-STATUS_PARALLEL_RAYS (A not positive definite), STATUS_NO_CONVERGENCE or STATUS_BEHIND_VIEW. */
-int acceptOptimum(const TriangulationProblem& problem, double scale, const Vec3d& x, const NormalEquations& eq);
 
 //! Triangulator::Params as the solvers use them: the #TriangulationSolver, and the criteria with their defaults filled in.
 struct SolverSettings

@@ -98,32 +98,6 @@ static void selectCentralQuantiles(std::vector<double>& v, double probability)
     }
 }
 
-/** Sorts values in [0, 1] (distribution function values, about uniform) by a bucket sort: n buckets, each sorted
-by itself, so linear time for a spread that is anywhere near uniform (std::sort of 10^5 values was a twelfth
-of a Monte Carlo run), n log n at worst. */
-static void sortUnitInterval(std::vector<double>& u)
-{
-    const size_t n = u.size();
-    if (n < 2)
-        return;
-    const auto bucket = [n](double x) { return std::min(n - 1, (size_t)(std::max(0.0, x) * n)); };
-    // One array (32 bits: n is an int): the counts, their prefix sums (each bucket's start), then, as the values
-    // are placed, each bucket's end. Fresh memory costs page faults: a 10^6-sample run of one point spent 0.1 s
-    // of its 0.9 s CPU time in the kernel, most of it first touching the statistics' buffers.
-    std::vector<uint32_t> end(n + 1, 0);
-    for (const double x : u)
-        ++end[bucket(x) + 1];
-    for (size_t b = 0; b < n; ++b)
-        end[b + 1] += end[b];
-    std::vector<double> out(n);
-    for (const double x : u)
-        out[end[bucket(x)]++] = x;
-    for (size_t b = 0, begin = 0; b < n; begin = end[b++])  // bucket b: [end[b - 1], end[b])
-        if (end[b] - begin > 1)
-            std::sort(out.begin() + begin, out.begin() + end[b]);
-    u.swap(out);
-}
-
 /** The chi2(d) distribution function: for d <= 8 in closed form in double precision (P(d/2, x/2) by the
 recurrence of the regularized gamma function from erf or 1 - e^-y, to a few ulps of 1), otherwise Boost's.
 Boost's long-double evaluation was a quarter of a 10^5-sample Monte Carlo run (the Kolmogorov-Smirnov check
@@ -223,36 +197,85 @@ static int compactGoodRows(std::vector<Mat>& blocks, const std::vector<uchar>& o
     return n;
 }
 
-//! f(y) for every row y of the blocks, in order.
-template <typename F>
-static void forEachRow(const std::vector<Mat>& blocks, F f)
+/** The good rows of the blocks (compacted) as one sequence: row k of all blocks, in sample order, whatever the
+split into blocks (one in the fixed mode, one per batch in the adaptive one), so that both give the same sums. */
+class GoodRows
 {
-    for (const Mat& Y : blocks)
-        for (int i = 0; i < Y.rows; ++i)
-            f(Y.ptr<double>(i));
-}
+public:
+    explicit GoodRows(const std::vector<Mat>& blocks) : blocks_(blocks), start_(blocks.size() + 1, 0)
+    {
+        for (size_t b = 0; b < blocks.size(); ++b)
+            start_[b + 1] = start_[b] + blocks[b].rows;
+    }
+    int size() const { return start_.back(); }
+    //! f(y, k) for the rows k = begin .. end-1, in order.
+    template <typename F>
+    void forEach(int begin, int end, F f) const
+    {
+        size_t b = std::upper_bound(start_.begin(), start_.end(), begin) - start_.begin() - 1;
+        for (int k = begin; k < end; ++b)
+        {
+            const Mat& Y = blocks_[b];
+            for (const int stop = std::min(end, start_[b + 1]); k < stop; ++k)
+                f(Y.ptr<double>(k - start_[b]), k);
+        }
+    }
 
-/** f(e, d) for the deviation e = y - mu of every row y of the blocks, in order. D: d fixed at compile time (3, one
-point: f's loops unrolled, e in registers), or 0 for d = dRuntime. */
+private:
+    const std::vector<Mat>& blocks_;
+    std::vector<int> start_;  // start_[b]: the index of block b's first row; start_.back() = all rows
+};
+
+/** The fixed split of n samples into chunks for the parallel passes: 1024 rows (or fewer, larger chunks when the
+per-chunk partial sums, `partial` doubles each, would exceed 2^21 doubles in all), a function of n and d only.
+Each chunk's sums run in sample order and the chunks' sums are added in chunk order, so the results do not
+depend on the number of threads. */
+struct Chunks
+{
+    Chunks(int n_, size_t partial) : n(n_), rows(1024)
+    {
+        const size_t maxChunks = std::max<size_t>(1, ((size_t)1 << 21) / std::max<size_t>(1, partial));
+        if ((size_t)(n + rows - 1) / rows > maxChunks)
+            rows = (int)((n + maxChunks - 1) / maxChunks);
+        count = (n + rows - 1) / rows;
+    }
+    int begin(int c) const { return c * rows; }
+    int end(int c) const { return std::min(n, (c + 1) * rows); }
+    //! body(c) for every chunk c, in parallel.
+    template <typename F>
+    void forEach(F body) const
+    {
+        parallel_for_(Range(0, count), [&](const Range& r) {
+            for (int c = r.start; c < r.end; ++c)
+                body(c);
+        });
+    }
+    int n, rows, count;
+};
+
+/** f(e, k) for the deviation e = y - mu of every row k = begin .. end-1. D: d fixed at compile time (3, one point:
+f's loops unrolled, e in registers), or 0 for d = dRuntime. */
 template <int D, typename F>
-static void forEachDeviation(const std::vector<Mat>& blocks, int dRuntime, const double* mu, F f)
+static void forEachDeviation(const GoodRows& rows, int begin, int end, int dRuntime, const double* mu, F f)
 {
     const int d = D > 0 ? D : dRuntime;
     AutoBuffer<double, 16> buf(d);
     double* e = buf.data();
-    forEachRow(blocks, [&](const double* y) {
+    rows.forEach(begin, end, [&](const double* y, int k) {
         for (int c = 0; c < d; ++c)
             e[c] = y[c] - mu[c];
-        f(e, d);
+        f(e, k);
     });
 }
 
-/** The second pass over the samples: sum e e^T into C (d x d row-major, zeroed; its lower triangle summed, then
-mirrored: e_a e_b = e_b e_a, so the same sums as the full square) and sum e_a^4 into m4, in sample order. */
+/** The second pass over rows begin .. end-1: sum e e^T into the lower triangle of C (d x d row-major, zeroed) and
+e_a^4 into m4, in sample order. */
 template <int D>
-static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const double* mu, double* C, double* m4)
+static void centralSums(const GoodRows& rows, int begin, int end, int dRuntime, const double* mu, double* C,
+                        double* m4)
 {
-    forEachDeviation<D>(blocks, dRuntime, mu, [&](const double* e, int d) {
+    const int d = D > 0 ? D : dRuntime;
+    forEachDeviation<D>(rows, begin, end, d, mu, [&](const double* e, int) {
         for (int a = 0; a < d; ++a)
         {
             double* row = C + a * d;
@@ -261,17 +284,15 @@ static void centralSums(const std::vector<Mat>& blocks, int dRuntime, const doub
             m4[a] += e[a] * e[a] * e[a] * e[a];
         }
     });
-    for (int a = 0; a < dRuntime; ++a)
-        for (int b = 0; b < a; ++b)
-            C[b * dRuntime + a] = C[a * dRuntime + b];
 }
 
-//! The squared Mahalanobis distances e^T Cinv e (Cinv d x d row-major) of the samples, in order, into d2.
-template <int D>
-static void mahalanobisSquares(const std::vector<Mat>& blocks, int dRuntime, const double* mu, const double* Cinv,
-                               double* d2)
+/** The squared Mahalanobis distance e^T Cinv e (Cinv d x d row-major) of each row k = begin .. end-1: f(k, q). */
+template <int D, typename F>
+static void mahalanobisSquares(const GoodRows& rows, int begin, int end, int dRuntime, const double* mu,
+                               const double* Cinv, F f)
 {
-    forEachDeviation<D>(blocks, dRuntime, mu, [&](const double* e, int d) {
+    const int d = D > 0 ? D : dRuntime;
+    forEachDeviation<D>(rows, begin, end, d, mu, [&](const double* e, int k) {
         double q = 0;
         for (int a = 0; a < d; ++a)
         {
@@ -281,8 +302,83 @@ static void mahalanobisSquares(const std::vector<Mat>& blocks, int dRuntime, con
                 t += row[b] * e[b];
             q += e[a] * t;
         }
-        *d2++ = q;
+        f(k, q);
     });
+}
+
+//! The part of [0, 1] (of kUnitParts equal ones) that a distribution function value x falls in; monotonic in x.
+static const int kUnitParts = 256;
+static inline int unitPart(double x)
+{
+    return (int)std::min<double>(kUnitParts - 1, std::max(0.0, x) * kUnitParts);
+}
+
+/** The Kolmogorov-Smirnov distance of the n values F (in [0, 1], distribution function values in sample order)
+from the uniform distribution: max over the sorted F_(k) of (k+1)/n - F_(k) and F_(k) - k/n. F is sorted in
+place, in parallel: each chunk's values are counted into the kUnitParts parts of [0, 1] (partCounts, chunk-major,
+counted by the caller), moved to their part in `scratch` (n values), and each part is sorted by a bucket sort of
+its own (as many buckets as values: linear time for values anywhere near uniform) back into F. The sorted values
+are unique, so is D: neither depends on the threads. */
+static double ksDistanceUniform(std::vector<double>& F, std::vector<double>& scratch, const Chunks& chunks,
+                                std::vector<uint32_t>& partCounts)
+{
+    const int n = (int)F.size();
+    std::vector<uint32_t> partStart(kUnitParts + 1);
+    uint32_t pos = 0;  // each chunk's first place in each part: the parts in order, in each the chunks in order
+    for (int p = 0; p < kUnitParts; ++p)
+    {
+        partStart[p] = pos;
+        for (int c = 0; c < chunks.count; ++c)
+        {
+            uint32_t& slot = partCounts[(size_t)c * kUnitParts + p];
+            const uint32_t count = slot;
+            slot = pos;
+            pos += count;
+        }
+    }
+    partStart[kUnitParts] = pos;
+    CV_Assert(pos == (uint32_t)n);
+    chunks.forEach([&](int c) {
+        uint32_t* next = &partCounts[(size_t)c * kUnitParts];
+        for (int k = chunks.begin(c); k < chunks.end(c); ++k)
+            scratch[next[unitPart(F[k])]++] = F[k];
+    });
+    std::vector<double> partD(kUnitParts, 0.0);
+    parallel_for_(Range(0, kUnitParts), [&](const Range& r) {
+        std::vector<uint32_t> end;
+        for (int p = r.start; p < r.end; ++p)
+        {
+            const uint32_t first = partStart[p], m = partStart[p + 1] - first;
+            if (m == 0)
+                continue;
+            const double* in = scratch.data() + first;
+            double* out = F.data() + first;
+            // The bucket of x within part p, monotonic in x: the place of x in [p, p + 1) / kUnitParts, in m.
+            const auto bucket = [m, p](double x) {
+                return (uint32_t)std::min<double>(m - 1, std::max(0.0, x * kUnitParts - p) * m);
+            };
+            // One array: the counts, their prefix sums (each bucket's start), then, as the values are placed, each
+            // bucket's end.
+            end.assign(m + 1, 0);
+            for (uint32_t i = 0; i < m; ++i)
+                ++end[bucket(in[i]) + 1];
+            for (uint32_t b = 0; b < m; ++b)
+                end[b + 1] += end[b];
+            for (uint32_t i = 0; i < m; ++i)
+                out[end[bucket(in[i])]++] = in[i];
+            for (uint32_t b = 0, begin = 0; b < m; begin = end[b++])  // bucket b: [end[b - 1], end[b])
+                if (end[b] - begin > 1)
+                    std::sort(out + begin, out + end[b]);
+            double D = 0;
+            for (uint32_t i = 0; i < m; ++i)
+            {
+                const double k = (double)(first + i);
+                D = std::max(D, std::max((k + 1.0) / n - out[i], out[i] - k / n));
+            }
+            partD[p] = D;
+        }
+    });
+    return *std::max_element(partD.begin(), partD.end());
 }
 
 int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
@@ -311,20 +407,50 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
         }
         blocks.assign(1, all);
     }
-    // Two passes, in sample order: deterministic for a given seed. Plain loops: n is up to 10^6-10^7.
+    const GoodRows rows(blocks);
+    // Two passes over the samples (the mean, then the central sums), each in fixed chunks summed in parallel and
+    // added in chunk order: deterministic for a given seed, whatever the number of threads.
+    const size_t dd = (size_t)d * d;
+    const Chunks chunks(n, dd + d);
+    std::vector<double> partial((size_t)chunks.count * (dd + d), 0.0);
+    chunks.forEach([&](int c) {
+        double* s = &partial[(size_t)c * d];
+        rows.forEach(chunks.begin(c), chunks.end(c), [&](const double* y, int) {
+            for (int a = 0; a < d; ++a)
+                s[a] += y[a];
+        });
+    });
     Mat mean = Mat::zeros(1, d, CV_64F);
     double* mu = mean.ptr<double>();
-    forEachRow(blocks, [&](const double* y) {
-        for (int c = 0; c < d; ++c)
-            mu[c] += y[c];
+    for (int c = 0; c < chunks.count; ++c)
+        for (int a = 0; a < d; ++a)
+            mu[a] += partial[(size_t)c * d + a];
+    for (int a = 0; a < d; ++a)
+        mu[a] /= n;
+    std::fill(partial.begin(), partial.end(), 0.0);
+    chunks.forEach([&](int c) {
+        double *C = &partial[(size_t)c * (dd + d)], *m4 = C + dd;
+        if (d == 3)
+            centralSums<3>(rows, chunks.begin(c), chunks.end(c), d, mu, C, m4);
+        else
+            centralSums<0>(rows, chunks.begin(c), chunks.end(c), d, mu, C, m4);
     });
-    for (int c = 0; c < d; ++c)
-        mu[c] /= n;
     Mat C = Mat::zeros(d, d, CV_64F), m4 = Mat::zeros(1, d, CV_64F);
-    if (d == 3)
-        centralSums<3>(blocks, d, mu, C.ptr<double>(), m4.ptr<double>());
-    else
-        centralSums<0>(blocks, d, mu, C.ptr<double>(), m4.ptr<double>());
+    double *Cs = C.ptr<double>(), *m4s = m4.ptr<double>();
+    for (int c = 0; c < chunks.count; ++c)
+    {
+        const double* s = &partial[(size_t)c * (dd + d)];
+        for (int a = 0; a < d; ++a)
+        {
+            for (int b = 0; b <= a; ++b)
+                Cs[a * d + b] += s[a * d + b];
+            m4s[a] += s[dd + a];
+        }
+    }
+    for (int a = 0; a < d; ++a)  // e_a e_b = e_b e_a: the same sums as the full square
+        for (int b = 0; b < a; ++b)
+            Cs[b * d + a] = Cs[a * d + b];
+    std::vector<double>().swap(partial);
     C /= (n - 1);
     m4 /= n;
     meanOut = mean.t();
@@ -336,7 +462,6 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     mc.stderrLower.create(d, 1, CV_64F);
     mc.stderrUpper.create(d, 1, CV_64F);
     const double qlo = 0.5 * (1 - probability), qhi = 0.5 * (1 + probability);
-    std::vector<double> v(n);  // one column at a time, then the distribution function values
     for (int c = 0; c < d; ++c)
     {
         const double var = C.at<double>(c, c), sd = std::sqrt(var);
@@ -344,38 +469,51 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
         // Var(s^2) = (m4 - s^4 (n-3)/(n-1)) / n for any distribution; s.e.(s) = s.e.(s^2) / (2 s).
         const double varS2 = std::max(0.0, (m4.at<double>(c) - var * var * (n - 3.0) / (n - 1.0)) / n);
         mc.stderrSigma.at<double>(c) = sd > 0 ? std::sqrt(varS2) / (2 * sd) : 0.0;
-        double* out = v.data();
-        forEachRow(blocks, [&](const double* y) { *out++ = y[c]; });
-        selectCentralQuantiles(v, probability);  // quantileSorted() and quantileStdErr() below read only those
-        mc.lower.at<double>(c) = quantileSorted(v, qlo);
-        mc.upper.at<double>(c) = quantileSorted(v, qhi);
-        mc.stderrLower.at<double>(c) = quantileStdErr(v, qlo);
-        mc.stderrUpper.at<double>(c) = quantileStdErr(v, qhi);
     }
+    // The percentile bounds: the columns in parallel, each selected in a buffer of its own (one per stripe). Order
+    // statistics are exact: no dependence on the threads.
+    parallel_for_(Range(0, d), [&](const Range& r) {
+        std::vector<double> v(n);
+        for (int c = r.start; c < r.end; ++c)
+        {
+            rows.forEach(0, n, [&](const double* y, int k) { v[k] = y[c]; });
+            selectCentralQuantiles(v, probability);  // quantileSorted() and quantileStdErr() below read only those
+            mc.lower.at<double>(c) = quantileSorted(v, qlo);
+            mc.upper.at<double>(c) = quantileSorted(v, qhi);
+            mc.stderrLower.at<double>(c) = quantileStdErr(v, qlo);
+            mc.stderrUpper.at<double>(c) = quantileStdErr(v, qhi);
+        }
+    }, std::min(d, std::max(1, getNumThreads())));
     // Squared Mahalanobis distances against chi2(d): the Kolmogorov-Smirnov distance.
     Mat Cinv;
     if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
-        // The distances into a matrix of their own when the caller keeps them, else into v (the columns' values
-        // are no longer needed), where their distribution function values then replace them.
+        // Per sample, in parallel: the distance (kept when the caller keeps the samples), its chi2(d) distribution
+        // function value F, and the part of [0, 1] F falls in, counted per chunk for the sort.
         Mat d2;
         if (keepSamples)
             d2.create(n, 1, CV_64F);
-        double* q = keepSamples ? d2.ptr<double>() : v.data();
+        double* q = keepSamples ? d2.ptr<double>() : 0;
         CV_Assert(Cinv.isContinuous());
-        if (d == 3)
-            mahalanobisSquares<3>(blocks, d, mu, Cinv.ptr<double>(), q);
-        else
-            mahalanobisSquares<0>(blocks, d, mu, Cinv.ptr<double>(), q);
-        // F is monotonic: the sorted F(d2) are F of the sorted d2, and values in [0, 1] sort in linear time.
-        std::vector<double>& F = v;
-        for (int k = 0; k < n; ++k)
-            F[k] = chiSquaredCdf(q[k], d);
-        sortUnitInterval(F);
-        double D = 0;
-        for (int k = 0; k < n; ++k)
-            D = std::max(D, std::max((k + 1.0) / n - F[k], F[k] - (double)k / n));
-        mc.ksStatistic = D;
+        const double* Ci = Cinv.ptr<double>();
+        std::vector<double> F(n);
+        std::vector<uint32_t> partCounts((size_t)chunks.count * kUnitParts, 0);
+        chunks.forEach([&](int c) {
+            uint32_t* counts = &partCounts[(size_t)c * kUnitParts];
+            const auto put = [&](int k, double q2) {
+                if (q)
+                    q[k] = q2;
+                // F is monotonic: the sorted F(d2) are F of the sorted d2.
+                F[k] = chiSquaredCdf(q2, d);
+                ++counts[unitPart(F[k])];
+            };
+            if (d == 3)
+                mahalanobisSquares<3>(rows, chunks.begin(c), chunks.end(c), d, mu, Ci, put);
+            else
+                mahalanobisSquares<0>(rows, chunks.begin(c), chunks.end(c), d, mu, Ci, put);
+        });
+        std::vector<double> scratch(n);
+        mc.ksStatistic = ksDistanceUniform(F, scratch, chunks, partCounts);
         // Kolmogorov's asymptotic 1% value for a fully specified distribution. Here the mean and covariance are
         // estimated from the same samples (the Lilliefors situation), which makes D smaller: simulated 1% values
         // are ~1.23/sqrt(n) for d = 3, so this bound is conservative (rejects less often than 1%).

@@ -5,7 +5,9 @@
 // (moments and their standard errors, percentile intervals, the Kolmogorov-Smirnov check, the adaptive stop of
 // GUM S1 7.9) and what MeasurementPropagator adds for a scalar measurement (shortest coverage interval,
 // skewness, histogram). Samples are rows of a matrix Y with a flag per row (failed samples are counted, never
-// used); every sum runs in sample order, so the results depend on the samples only, not on the threads.
+// used); the sums run over fixed chunks of the samples in sample order, added in chunk order (in parallel, the
+// split a function of the sample count and dimension only), so the results depend on the samples only, not on
+// the threads.
 #ifndef OPENCV_STEREO_UNCERTAINTY_MONTE_CARLO_STATISTICS_HPP
 #define OPENCV_STEREO_UNCERTAINTY_MONTE_CARLO_STATISTICS_HPP
 
@@ -38,7 +40,8 @@ Mat monteCarloFigures(const Mat& Y, const std::vector<uchar>& ok, double probabi
 bool batchesConverged(const std::vector<Mat>& batchFigures, double delta);
 
 /** The mean (d x 1), covariance (d x d) and MonteCarloStatistics of all samples (failed ones counted, not
-used), in sample order. The samples are the rows of the blocks, one after the other (one block in the fixed
+used), with cv::parallel_for_ over fixed chunks of the good samples (partial sums added in chunk order: the
+same result for any number of threads, and for any split of the same samples into blocks). The samples are the rows of the blocks, one after the other (one block in the fixed
 mode, one per batch in the adaptive one), ok their flags (one per row of all blocks). The blocks are consumed:
 their good rows are compacted in place, so the samples are never held twice (with keepSamples and several
 blocks, they are moved into one matrix block by block, each released once copied). Returns

@@ -771,20 +771,27 @@ TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeReachesTheTolerance)
     }
 }
 
-/** The point, undefined on about a third of the samples (a deterministic function of the sample's bits), so
-that the statistics must drop failed rows from the middle of every batch. */
+/** The point (and with depthSquared its depth squared / 1000 as a 4th value: the statistics' general-d path),
+undefined on about a third of the samples (a deterministic function of the sample's bits), so that the
+statistics must drop failed rows from the middle of every batch. */
 class PointFailingOnAThird CV_FINAL : public PointFunction
 {
 public:
-    int dims() const CV_OVERRIDE { return 3; }
+    explicit PointFailingOnAThird(bool depthSquared = false) : depthSquared_(depthSquared) {}
+    int dims() const CV_OVERRIDE { return depthSquared_ ? 4 : 3; }
     int value(const double* y, double* g) const CV_OVERRIDE
     {
         if ((int64)std::floor(y[0] * 1e6) % 3 == 0)
             return MEASUREMENT_DEGENERATE;
         std::copy(y, y + 3, g);
+        if (depthSquared_)
+            g[3] = y[2] * y[2] / 1000;
         return STATUS_OK;
     }
     int jacobian(const double*, double*) const CV_OVERRIDE { return MEASUREMENT_DEGENERATE; }
+
+private:
+    bool depthSquared_;
 };
 
 //! Bit-for-bit equality of two Monte Carlo results (every figure, the kept samples and distances).
@@ -849,6 +856,46 @@ TEST(StereoUncertainty_MonteCarloPropagator, adaptiveModeEqualsFixedModeOfTheSam
         EXPECT_EQ(lean.monteCarlo.ksStatistic, once.monteCarlo.ksStatistic);
     }
     setNumThreads(threads);
+}
+
+TEST(StereoUncertainty_MonteCarloPropagator, statisticsIndependentOfThreadCount)
+{
+    // The statistics run in parallel over fixed chunks of the samples (partial sums added in chunk order, the
+    // Kolmogorov-Smirnov sort split into parts of [0, 1]): every figure, the kept samples and distances must be
+    // the same to the bit on 1, 2 and 4 threads, for d = 3 (the unrolled path) and d = 4, with failed samples
+    // dropped from the middle of the chunks and a last chunk that is not full.
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Ptr<Triangulator> tri = Triangulator::create(rig);
+    const Mat p = imagePointsOf(*rig, Vec3d(30, -20, 1000));
+    MonteCarloPropagator::Params mp;
+    mp.numSamples = 20000;
+    PropagationOptions options;
+    options.keepSamples = true;
+    const PointFailingOnAThird g3, g4(true);
+    const int threads = getNumThreads();
+    for (const PointFunction* g : {(const PointFunction*)&g3, (const PointFunction*)&g4})
+    {
+        SCOPED_TRACE(cv::format("d = %d", g->dims()));
+        const Ptr<MonteCarloPropagator> mc = MonteCarloPropagator::create(mp);
+        setNumThreads(1);
+        const FunctionUncertainty one = mc->propagateFunction(tri, p, InputErrors(), *g, options);
+        const FunctionUncertainty lean = mc->propagateFunction(tri, p, InputErrors(), *g, PropagationOptions());
+        ASSERT_EQ(STATUS_OK, one.status);
+        EXPECT_GT(one.monteCarlo.numFailed, one.monteCarlo.numSamples / 5);
+        EXPECT_NE(0, (one.monteCarlo.numSamples - one.monteCarlo.numFailed) % 1024);
+        EXPECT_GT(one.monteCarlo.ksStatistic, 0.0);
+        for (int t : {2, 4})
+        {
+            setNumThreads(t);
+            SCOPED_TRACE(cv::format("%d threads", t));
+            expectSameMonteCarloResult(one, mc->propagateFunction(tri, p, InputErrors(), *g, options));
+            const FunctionUncertainty leanT = mc->propagateFunction(tri, p, InputErrors(), *g, PropagationOptions());
+            EXPECT_EQ(0.0, cv::norm(lean.covariance, leanT.covariance, NORM_INF));
+            EXPECT_EQ(0.0, cv::norm(lean.monteCarlo.lower, leanT.monteCarlo.lower, NORM_INF));
+            EXPECT_EQ(lean.monteCarlo.ksStatistic, leanT.monteCarlo.ksStatistic);
+        }
+        setNumThreads(threads);
+    }
 }
 
 TEST(StereoUncertainty_Propagation, badInputNamesTheArgument)

@@ -35,15 +35,19 @@ private:
 factor in the usual case (lower triangular; diagonal for independent coordinates) but may be full (the eigen
 fallback of squareRoot), so each row runs over the columns from its first to its last non-zero entry, which
 the constructor finds once: a term l_ij x_j with l_ij = 0 adds a zero, which leaves the sum as it is, so this
-is the full product's result (a 4 x 4 product was a third of the sampler's own work per sample). */
+is the full product's result (a 4 x 4 product was a third of the sampler's own work per sample). A diagonal L
+(every row's span its own column: independent pixel noise) takes a loop of its own, mean_i + l_ii x_i, the
+same operations as the general loop's one term. */
 class Affine
 {
 public:
-    Affine(const double* mean, const Mat& L) : mean_(mean), L_(L), span_(2 * L.rows)
+    Affine(const double* mean, const Mat& L)
+        : mean_(mean), l_(L.empty() ? 0 : L.ptr<double>()), stride_(L.empty() ? 0 : L.step1()), n_(L.rows),
+          span_(2 * L.rows), diag_(L.rows), diagonal_(true)
     {
-        for (int i = 0; i < L.rows; ++i)
+        for (int i = 0; i < n_; ++i)
         {
-            const double* l = L.ptr<double>(i);
+            const double* l = l_ + i * stride_;
             int lo = 0, hi = L.cols;
             while (lo < hi && l[lo] == 0)
                 ++lo;
@@ -51,13 +55,22 @@ public:
                 --hi;
             span_[2 * i] = lo;
             span_[2 * i + 1] = hi;
+            diagonal_ = diagonal_ && lo == i && hi == i + 1;
+            diag_[i] = l[i];
         }
     }
     void operator()(const double* x, double* out) const
     {
-        for (int i = 0; i < L_.rows; ++i)
+        if (diagonal_)
         {
-            const double* l = L_.ptr<double>(i);
+            const double *m = mean_, *l = diag_.data();
+            for (int i = 0, n = n_; i < n; ++i)
+                out[i] = m[i] + l[i] * x[i];
+            return;
+        }
+        for (int i = 0; i < n_; ++i)
+        {
+            const double* l = l_ + i * stride_;
             double acc = mean_[i];
             for (int j = span_[2 * i]; j < span_[2 * i + 1]; ++j)
                 acc += l[j] * x[j];
@@ -67,8 +80,12 @@ public:
 
 private:
     const double* mean_;
-    const Mat& L_;
+    const double* l_;  // row i at l_ + i stride_
+    size_t stride_;
+    int n_;
     AutoBuffer<int, 32> span_;
+    AutoBuffer<double, 16> diag_;  // l_ii
+    bool diagonal_;
 };
 
 /** The standard normal draws of one block's cv::RNG, in order: RNG::fill(NORMAL, 0, 1) of a float buffer at a time
@@ -79,15 +96,24 @@ class NormalStream
 {
 public:
     explicit NormalStream(uint64 state) : rng_(state) {}
-    double next()
+    //! The next m draws into x, the buffer refilled whenever it runs out (as one draw at a time would).
+    void next(int m, double* x)
     {
-        if (pos_ == kChunk)
+        while (m > 0)
         {
-            Mat chunk(1, kChunk, CV_32F, buf_);
-            rng_.fill(chunk, RNG::NORMAL, 0.0, 1.0);
-            pos_ = 0;
+            if (pos_ == kChunk)
+            {
+                Mat chunk(1, kChunk, CV_32F, buf_);
+                rng_.fill(chunk, RNG::NORMAL, 0.0, 1.0);
+                pos_ = 0;
+            }
+            const int t = std::min(m, kChunk - pos_);
+            for (int a = 0; a < t; ++a)
+                x[a] = buf_[pos_ + a];
+            pos_ += t;
+            x += t;
+            m -= t;
         }
-        return buf_[pos_++];
     }
 
 private:
@@ -142,11 +168,8 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
                 const int s = b * blockSize_ + i;
                 if (s >= first + count)
                     break;
-                // Always draw, so that sample s has the same value whatever range is requested.
-                for (int a = 0; a < mp; ++a)
-                    xp[a] = rng.next();
-                for (int a = 0; a < mk; ++a)
-                    xk[a] = rng.next();
+                // Always draw, so that sample s has the same value whatever range is requested (xk follows xp).
+                rng.next(mp + mk, xp);
                 if (s < first)
                     continue;
                 toP(xp, p);

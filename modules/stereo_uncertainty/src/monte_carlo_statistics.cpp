@@ -306,59 +306,71 @@ static void mahalanobisSquares(const GoodRows& rows, int begin, int end, int dRu
     });
 }
 
-//! The part of [0, 1] (of kUnitParts equal ones) that a distribution function value x falls in; monotonic in x.
-static const int kUnitParts = 256;
-static inline int unitPart(double x)
+/** The Kolmogorov-Smirnov distance of the n squared Mahalanobis distances Q (in sample order) from chi2(d): the max
+over the sorted Q_(k) of (k+1)/n - F_k and F_k - k/n, F_k = chiSquaredCdf(Q_(k), d). In parallel, with no
+dependence on the threads (the sorted values are unique, and so is a max):
+- Sort: each chunk's values are counted into kParts parts of [0, qmax] (the part of q is that of F at the knot
+  below q, of 1024 equally spaced knots: monotonic in q, about n / kParts values a part), moved to their part in
+  `scratch`, and each part is bucket-sorted by itself into `sorted` (as many buckets as values over the part's
+  range: linear time).
+- F only where the maximum can be: F is evaluated at both ends of every run of kRun ranks (their terms are
+  members of the max: a lower bound Dlow), and inside a run only when its bound, (last+1)/n - F_first and
+  F_last - first/n (F increases with q), reaches Dlow - 1e-12 (the margin covers F's rounding): a run below it
+  holds no maximum. F (exp and erf per value) was a third of the statistics' work; most runs are skipped. */
+static double ksDistanceChiSquared(const double* Q, double qmax, int d, const Chunks& chunks)
 {
-    return (int)std::min<double>(kUnitParts - 1, std::max(0.0, x) * kUnitParts);
-}
-
-/** The Kolmogorov-Smirnov distance of the n values F (in [0, 1], distribution function values in sample order)
-from the uniform distribution: max over the sorted F_(k) of (k+1)/n - F_(k) and F_(k) - k/n. F is sorted in
-place, in parallel: each chunk's values are counted into the kUnitParts parts of [0, 1] (partCounts, chunk-major,
-counted by the caller), moved to their part in `scratch` (n values), and each part is sorted by a bucket sort of
-its own (as many buckets as values: linear time for values anywhere near uniform) back into F. The sorted values
-are unique, so is D: neither depends on the threads. */
-static double ksDistanceUniform(std::vector<double>& F, std::vector<double>& scratch, const Chunks& chunks,
-                                std::vector<uint32_t>& partCounts)
-{
-    const int n = (int)F.size();
-    std::vector<uint32_t> partStart(kUnitParts + 1);
-    uint32_t pos = 0;  // each chunk's first place in each part: the parts in order, in each the chunks in order
-    for (int p = 0; p < kUnitParts; ++p)
+    const int n = chunks.n, kParts = 256, kKnots = 1024, kRun = 16;
+    const double h = qmax > 0 && std::isfinite(qmax) ? qmax / kKnots : 1.0, invh = 1.0 / h;
+    std::vector<int> knotPart(kKnots);
+    for (int j = 0, prev = 0; j < kKnots; ++j)  // made non-decreasing: F's rounding cannot break the order
+        knotPart[j] = prev = std::max(prev, std::min(kParts - 1, (int)(chiSquaredCdf(j * h, d) * kParts)));
+    const auto part = [&](double q) {
+        return knotPart[(size_t)std::min<double>(kKnots - 1, std::max(0.0, q) * invh)];
+    };
+    std::vector<uint32_t> next((size_t)chunks.count * kParts, 0);  // counts, then each chunk's next place per part
+    chunks.forEach([&](int c) {
+        uint32_t* counts = &next[(size_t)c * kParts];
+        for (int k = chunks.begin(c); k < chunks.end(c); ++k)
+            ++counts[part(Q[k])];
+    });
+    std::vector<uint32_t> partStart(kParts + 1);
+    uint32_t pos = 0;  // the parts in order, in each the chunks in order
+    for (int p = 0; p < kParts; ++p)
     {
         partStart[p] = pos;
         for (int c = 0; c < chunks.count; ++c)
         {
-            uint32_t& slot = partCounts[(size_t)c * kUnitParts + p];
+            uint32_t& slot = next[(size_t)c * kParts + p];
             const uint32_t count = slot;
             slot = pos;
             pos += count;
         }
     }
-    partStart[kUnitParts] = pos;
+    partStart[kParts] = pos;
     CV_Assert(pos == (uint32_t)n);
+    std::vector<double> scratch(n), sorted(n);
     chunks.forEach([&](int c) {
-        uint32_t* next = &partCounts[(size_t)c * kUnitParts];
+        uint32_t* at = &next[(size_t)c * kParts];
         for (int k = chunks.begin(c); k < chunks.end(c); ++k)
-            scratch[next[unitPart(F[k])]++] = F[k];
+            scratch[at[part(Q[k])]++] = Q[k];
     });
-    std::vector<double> partD(kUnitParts, 0.0);
-    parallel_for_(Range(0, kUnitParts), [&](const Range& r) {
+    const auto term = [n](double k, double F) { return std::max((k + 1.0) / n - F, F - k / n); };
+    // Per part: sort, then F at the ends of its runs (into scratch, whose values are sorted by then) and Dlow.
+    std::vector<double> partMax(kParts, 0.0);
+    parallel_for_(Range(0, kParts), [&](const Range& r) {
         std::vector<uint32_t> end;
         for (int p = r.start; p < r.end; ++p)
         {
             const uint32_t first = partStart[p], m = partStart[p + 1] - first;
             if (m == 0)
                 continue;
-            const double* in = scratch.data() + first;
-            double* out = F.data() + first;
-            // The bucket of x within part p, monotonic in x: the place of x in [p, p + 1) / kUnitParts, in m.
-            const auto bucket = [m, p](double x) {
-                return (uint32_t)std::min<double>(m - 1, std::max(0.0, x * kUnitParts - p) * m);
-            };
-            // One array: the counts, their prefix sums (each bucket's start), then, as the values are placed, each
-            // bucket's end.
+            double* in = scratch.data() + first;
+            double* out = sorted.data() + first;
+            const auto range = std::minmax_element(in, in + m);
+            const double lo = *range.first, scale = *range.second > lo ? m / (*range.second - lo) : 0.0;
+            // The bucket of x, monotonic in x. One array: the counts, their prefix sums (each bucket's start), then,
+            // as the values are placed, each bucket's end.
+            const auto bucket = [m, lo, scale](double x) { return (uint32_t)std::min<double>(m - 1, (x - lo) * scale); };
             end.assign(m + 1, 0);
             for (uint32_t i = 0; i < m; ++i)
                 ++end[bucket(in[i]) + 1];
@@ -370,15 +382,37 @@ static double ksDistanceUniform(std::vector<double>& F, std::vector<double>& scr
                 if (end[b] - begin > 1)
                     std::sort(out + begin, out + end[b]);
             double D = 0;
-            for (uint32_t i = 0; i < m; ++i)
+            for (uint32_t i = 0; i < m; i += kRun)
             {
-                const double k = (double)(first + i);
-                D = std::max(D, std::max((k + 1.0) / n - out[i], out[i] - k / n));
+                const uint32_t j = std::min(i + kRun, m) - 1;
+                in[i] = chiSquaredCdf(out[i], d);
+                in[j] = chiSquaredCdf(out[j], d);
+                D = std::max(D, std::max(term(first + i, in[i]), term(first + j, in[j])));
             }
-            partD[p] = D;
+            partMax[p] = D;
         }
     });
-    return *std::max_element(partD.begin(), partD.end());
+    const double Dlow = *std::max_element(partMax.begin(), partMax.end());
+    // Inside the runs whose bound reaches Dlow.
+    parallel_for_(Range(0, kParts), [&](const Range& r) {
+        for (int p = r.start; p < r.end; ++p)
+        {
+            const uint32_t first = partStart[p], m = partStart[p + 1] - first;
+            const double* F = scratch.data() + first;
+            const double* q = sorted.data() + first;
+            double D = 0;
+            for (uint32_t i = 0; i < m; i += kRun)
+            {
+                const uint32_t j = std::min(i + kRun, m) - 1;
+                const double bound = std::max((first + j + 1.0) / n - F[i], F[j] - (double)(first + i) / n);
+                if (!(bound + 1e-12 < Dlow))
+                    for (uint32_t k = i + 1; k < j; ++k)
+                        D = std::max(D, term(first + k, chiSquaredCdf(q[k], d)));
+            }
+            partMax[p] = D;
+        }
+    });
+    return std::max(Dlow, *std::max_element(partMax.begin(), partMax.end()));
 }
 
 int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, double probability,
@@ -488,32 +522,24 @@ int summarizeMonteCarlo(std::vector<Mat>& blocks, const std::vector<uchar>& ok, 
     Mat Cinv;
     if (mahalanobisTest && invert(C, Cinv, DECOMP_CHOLESKY) != 0)
     {
-        // Per sample, in parallel: the distance (kept when the caller keeps the samples), its chi2(d) distribution
-        // function value F, and the part of [0, 1] F falls in, counted per chunk for the sort.
-        Mat d2;
-        if (keepSamples)
-            d2.create(n, 1, CV_64F);
-        double* q = keepSamples ? d2.ptr<double>() : 0;
+        // Per sample, in parallel: the distance (into the matrix of distances the caller keeps, else a buffer).
+        Mat d2(n, 1, CV_64F);
+        double* q = d2.ptr<double>();
         CV_Assert(Cinv.isContinuous());
         const double* Ci = Cinv.ptr<double>();
-        std::vector<double> F(n);
-        std::vector<uint32_t> partCounts((size_t)chunks.count * kUnitParts, 0);
+        std::vector<double> chunkMax(chunks.count, 0.0);
         chunks.forEach([&](int c) {
-            uint32_t* counts = &partCounts[(size_t)c * kUnitParts];
+            double& qmax = chunkMax[c];
             const auto put = [&](int k, double q2) {
-                if (q)
-                    q[k] = q2;
-                // F is monotonic: the sorted F(d2) are F of the sorted d2.
-                F[k] = chiSquaredCdf(q2, d);
-                ++counts[unitPart(F[k])];
+                q[k] = q2;
+                qmax = std::max(qmax, q2);
             };
             if (d == 3)
                 mahalanobisSquares<3>(rows, chunks.begin(c), chunks.end(c), d, mu, Ci, put);
             else
                 mahalanobisSquares<0>(rows, chunks.begin(c), chunks.end(c), d, mu, Ci, put);
         });
-        std::vector<double> scratch(n);
-        mc.ksStatistic = ksDistanceUniform(F, scratch, chunks, partCounts);
+        mc.ksStatistic = ksDistanceChiSquared(q, *std::max_element(chunkMax.begin(), chunkMax.end()), d, chunks);
         // Kolmogorov's asymptotic 1% value for a fully specified distribution. Here the mean and covariance are
         // estimated from the same samples (the Lilliefors situation), which makes D smaller: simulated 1% values
         // are ~1.23/sqrt(n) for d = 3, so this bound is conservative (rejects less often than 1%).

@@ -311,8 +311,8 @@ over the sorted Q_(k) of (k+1)/n - F_k and F_k - k/n, F_k = chiSquaredCdf(Q_(k),
 dependence on the threads (the sorted values are unique, and so is a max):
 - Sort: each chunk's values are counted into kParts parts of [0, qmax] (the part of q is that of F at the knot
   below q, of 1024 equally spaced knots: monotonic in q, about n / kParts values a part), moved to their part in
-  `scratch`, and each part is bucket-sorted by itself into `sorted` (as many buckets as values over the part's
-  range: linear time).
+  `sorted`, and each part is bucket-sorted by itself (as many buckets as values over the part's range: linear
+  time).
 - F only where the maximum can be: F is evaluated at both ends of every run of kRun ranks (their terms are
   members of the max: a lower bound Dlow), and inside a run only when its bound, (last+1)/n - F_first and
   F_last - first/n (F increases with q), reaches Dlow - 1e-12 (the margin covers F's rounding): a run below it
@@ -348,24 +348,32 @@ static double ksDistanceChiSquared(const double* Q, double qmax, int d, const Ch
     }
     partStart[kParts] = pos;
     CV_Assert(pos == (uint32_t)n);
-    std::vector<double> scratch(n), sorted(n);
+    // Run r of part p is the r-th kRun ranks of the part; runStart[p]: the index of its first run in all parts.
+    std::vector<uint32_t> runStart(kParts + 1, 0);
+    for (int p = 0; p < kParts; ++p)
+        runStart[p + 1] = runStart[p] + (partStart[p + 1] - partStart[p] + kRun - 1) / kRun;
+    // The buffers are few and reused (Q and the partitioned values, each part sorted in a buffer of its own size
+    // and copied back): fresh pages cost a fault each (~10 us on this VM), and a large free at the end of the call
+    // is given back to the system, so every call would fault its buffers in again.
+    std::vector<double> sorted(n), runF(2 * (size_t)runStart[kParts]);  // sorted: the values partitioned by part
     chunks.forEach([&](int c) {
         uint32_t* at = &next[(size_t)c * kParts];
         for (int k = chunks.begin(c); k < chunks.end(c); ++k)
-            scratch[at[part(Q[k])]++] = Q[k];
+            sorted[at[part(Q[k])]++] = Q[k];
     });
     const auto term = [n](double k, double F) { return std::max((k + 1.0) / n - F, F - k / n); };
-    // Per part: sort, then F at the ends of its runs (into scratch, whose values are sorted by then) and Dlow.
+    // Per part: sort, then F at both ends of its runs (into runF) and Dlow.
     std::vector<double> partMax(kParts, 0.0);
     parallel_for_(Range(0, kParts), [&](const Range& r) {
         std::vector<uint32_t> end;
+        std::vector<double> out;
         for (int p = r.start; p < r.end; ++p)
         {
             const uint32_t first = partStart[p], m = partStart[p + 1] - first;
             if (m == 0)
                 continue;
-            double* in = scratch.data() + first;
-            double* out = sorted.data() + first;
+            double* in = sorted.data() + first;
+            out.resize(m);
             const auto range = std::minmax_element(in, in + m);
             const double lo = *range.first, scale = *range.second > lo ? m / (*range.second - lo) : 0.0;
             // The bucket of x, monotonic in x. One array: the counts, their prefix sums (each bucket's start), then,
@@ -380,14 +388,16 @@ static double ksDistanceChiSquared(const double* Q, double qmax, int d, const Ch
                 out[end[bucket(in[i])]++] = in[i];
             for (uint32_t b = 0, begin = 0; b < m; begin = end[b++])  // bucket b: [end[b - 1], end[b])
                 if (end[b] - begin > 1)
-                    std::sort(out + begin, out + end[b]);
+                    std::sort(out.begin() + begin, out.begin() + end[b]);
+            std::copy(out.begin(), out.begin() + m, in);
             double D = 0;
-            for (uint32_t i = 0; i < m; i += kRun)
+            double* F = &runF[2 * (size_t)runStart[p]];
+            for (uint32_t i = 0; i < m; i += kRun, F += 2)
             {
                 const uint32_t j = std::min(i + kRun, m) - 1;
-                in[i] = chiSquaredCdf(out[i], d);
-                in[j] = chiSquaredCdf(out[j], d);
-                D = std::max(D, std::max(term(first + i, in[i]), term(first + j, in[j])));
+                F[0] = chiSquaredCdf(in[i], d);
+                F[1] = chiSquaredCdf(in[j], d);
+                D = std::max(D, std::max(term(first + i, F[0]), term(first + j, F[1])));
             }
             partMax[p] = D;
         }
@@ -398,13 +408,13 @@ static double ksDistanceChiSquared(const double* Q, double qmax, int d, const Ch
         for (int p = r.start; p < r.end; ++p)
         {
             const uint32_t first = partStart[p], m = partStart[p + 1] - first;
-            const double* F = scratch.data() + first;
             const double* q = sorted.data() + first;
+            const double* F = &runF[2 * (size_t)runStart[p]];
             double D = 0;
-            for (uint32_t i = 0; i < m; i += kRun)
+            for (uint32_t i = 0; i < m; i += kRun, F += 2)
             {
                 const uint32_t j = std::min(i + kRun, m) - 1;
-                const double bound = std::max((first + j + 1.0) / n - F[i], F[j] - (double)(first + i) / n);
+                const double bound = std::max((first + j + 1.0) / n - F[0], F[1] - (double)(first + i) / n);
                 if (!(bound + 1e-12 < Dlow))
                     for (uint32_t k = i + 1; k < j; ++k)
                         D = std::max(D, term(first + k, chiSquaredCdf(q[k], d)));

@@ -21,7 +21,7 @@ using detail::PointSetProblem;
 class MonteCarloSampler
 {
 public:
-    MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize);
+    MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize, bool linearStart);
     //! Samples first .. first+count-1 mapped through g: Y (count x q) and ok (count flags), in parallel.
     void draw(int first, int count, const PointFunction& g, Mat& Y, std::vector<uchar>& ok) const;
 
@@ -29,6 +29,7 @@ private:
     const PointSetProblem& prob_;
     uint64 seed_;
     int blockSize_;
+    PointSetProblem::LinearStart start_;  // empty unless Params::linearStart applies
 };
 
 /** out = mean + L x for a square n x n L (raw buffers: this runs once per Monte Carlo sample). L is the Cholesky
@@ -133,8 +134,8 @@ uint64 mixSeed(uint64 seed, uint64 block)
     return z ? z : 0x2545F4914F6CDD1DULL;  // cv::RNG treats 0 as "default state"
 }
 
-MonteCarloSampler::MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize)
-    : prob_(problem), seed_(seed), blockSize_(blockSize)
+MonteCarloSampler::MonteCarloSampler(const PointSetProblem& problem, uint64 seed, int blockSize, bool linearStart)
+    : prob_(problem), seed_(seed), blockSize_(blockSize), start_(problem, linearStart)
 {
     // OpenCV 4.6 fills RNG::gaussian's ziggurat tables lazily in unsynchronized statics: fill them here, on one
     // thread, before the blocks draw in parallel.
@@ -175,7 +176,7 @@ void MonteCarloSampler::draw(int first, int count, const PointFunction& g, Mat& 
                 toP(xp, p);
                 if (mk > 0)
                     toK(xk, k);
-                ok[s - first] = prob_.evaluate(p, k, y.data(), calibration) == STATUS_OK &&
+                ok[s - first] = prob_.evaluate(p, k, y.data(), calibration, &start_) == STATUS_OK &&
                                 g.value(y.data(), Y.ptr<double>(s - first)) == STATUS_OK;
             }
         }
@@ -225,7 +226,7 @@ private:
     void estimate(const detail::PointSetProblem& prob, const PointFunction& g, double probability, bool keepSamples,
                   FunctionUncertainty& e) const
     {
-        MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock);
+        MonteCarloSampler sampler(prob, (uint64)params_.seed, kMonteCarloBlock, params_.linearStart);
         std::vector<Mat> Y;     // the drawn samples of g: one block, or one per batch (never concatenated)
         std::vector<uchar> ok;  // per sample
         if (params_.tolerance > 0)

@@ -11,6 +11,7 @@
 #include "array_utils.hpp"
 #include "in_place_params.hpp"
 #include "persistence.hpp"
+#include "backprojection_domain.hpp"
 #include "projection_hessian.hpp"
 
 namespace cv {
@@ -687,7 +688,7 @@ inline void whitenedResidual(const Vec2d& proj, const Matx23d& dy, const Vec2d& 
 // ---- the model -----------------------------------------------------------------------------------------------
 
 class PinholeRigModel_Impl CV_FINAL : public PinholeRigModel, public detail::InPlaceParams,
-                                     public detail::ProjectionHessian
+                                     public detail::ProjectionHessian, public detail::BackprojectionDomain
 {
 public:
     PinholeRigModel_Impl() {}
@@ -935,6 +936,25 @@ public:
             return st;
         whitenedResidual(proj, dy, observed, c, r, Rx);
         return weightedHessian(V, iz, x, y, d, Jd, Vec2d(c[0] * r[0], c[1] * r[1]), hessian);
+    }
+
+    /** A view with only k1 k2 k3 maps the disc r < r* one-to-one onto the disc r_d < r_d(r*) (radialFoldR2()), and
+    backprojectPoint()'s Newton iteration, kept inside it, converges there: certain for a pixel whose distorted
+    normalized radius is within kCertainFoldShare of r_d(r*) (away from where dr_d/dr vanishes) and below
+    kCertainRadius (the far field of a monotonic distortion is left to the iteration); test_models_pinhole.cpp
+    back-projects a dense grid of such pixels for a folding and a monotonic view. The test is backprojectPoint()'s
+    own first steps. */
+    bool backprojectsCertainly(int view, const Vec2d& imagePoint) const CV_OVERRIDE
+    {
+        const double kCertainFoldShare = 0.9, kCertainRadius = 1.0;
+        const View& V = viewAt(view);
+        if (!V.radialOnly)
+            return false;
+        const ViewParams& p = V.p;
+        const double yd = (imagePoint[1] - p.cy) / p.fy;
+        const double xd = (imagePoint[0] - p.cx - p.skew * yd) / p.fx;
+        const double rd2 = xd * xd + yd * yd, limit = std::min(kCertainRadius, kCertainFoldShare * V.foldRd);
+        return rd2 < limit * limit;  // false for a NaN
     }
 
     int backprojectPoint(int view, const Vec2d& imagePoint, Ray& ray, Matx<double, 6, 2>* dImage,

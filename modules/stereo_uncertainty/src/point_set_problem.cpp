@@ -227,21 +227,66 @@ const ImageFormationModel* PointSetProblem::CalibrationSample::at(const double* 
     return model_.get();
 }
 
-int PointSetProblem::evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample) const
+//! A linear start's sample whose whitened cost exceeds this (residuals beyond ~10 sigma) runs T as it is.
+static const double kLinearStartMaxCost = 100;
+//! ... or whose optimum is farther than this from its linear start (of 1 + |start|): beyond the linear regime.
+static const double kLinearStartMaxMove = 1e-3;
+
+PointSetProblem::LinearStart::LinearStart(const PointSetProblem& problem, bool enabled) : prob_(problem)
+{
+    if (!enabled || problem.status_ != STATUS_OK || problem.hasK_ || problem.cost_ != COST_REPROJECTION ||
+        problem.triSettings_.solver != SOLVER_FIXED_SIZE)
+        return;
+    const BackprojectionDomain* domain = dynamic_cast<const BackprojectionDomain*>(problem.model_.get());
+    Mat B;
+    if (domain && linearizePointSet(problem, A_, B) == STATUS_OK)
+        domain_ = domain;
+}
+
+bool PointSetProblem::LinearStart::triangulate(const ImageFormationModel& model, int j, const double* p, Vec3d& x,
+                                               TriangulationProblem& tp) const
+{
+    const int n2 = 2 * prob_.N_;
+    for (int i = 0; i < prob_.N_; ++i)
+        if (!domain_->backprojectsCertainly(i, Vec2d(p[2 * i], p[2 * i + 1])))
+            return false;
+    // x0 = x_j + A_j (p - p-bar_j), A_j the j-th diagonal block of A.
+    const double* pBar = prob_.pBar_.ptr<double>() + n2 * j;
+    Vec3d x0;
+    for (int a = 0; a < 3; ++a)
+    {
+        const double* row = A_.ptr<double>(3 * j + a) + n2 * j;
+        double acc = prob_.nominal_.at<double>(j, a);
+        for (int c = 0; c < n2; ++c)
+            acc += row[c] * (p[c] - pBar[c]);
+        x0[a] = acc;
+    }
+    return triangulateFromStart(model, CostWeights(prob_.cost_, prob_.whiten_, prob_.diagonalWhitener_),
+                                prob_.triSettings_, p, x0, kLinearStartMaxCost, kLinearStartMaxMove, x, tp);
+}
+
+int PointSetProblem::evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample,
+                              const LinearStart* start) const
 {
     const ImageFormationModel* model = meanModel_.get();
     if (!active_.empty() && !(model = sample.at(kActive)))
         return STATUS_INVALID_CALIBRATION;
+    const bool linear = start && !start->empty();  // never with drawn calibrations (LinearStart is empty then)
     const CostWeights weights(cost_, whiten_, diagonalWhitener_);
     for (int j = 0; j < M_; ++j)
     {
-        // T itself, from the midpoint of the sample's rays: the back-projections that T does anyway (they are
-        // its check of the image points) make it free, and it is closer to the optimum than the nominal
-        // estimate (2.1 instead of 3.2 Gauss-Newton steps per sample at 1 px on the paper rig).
+        // T itself: from the linear start where it applies, else from the midpoint of the sample's rays (the
+        // back-projections that T does anyway, its check of the image points, make that start free, and it is
+        // closer to the optimum than the nominal estimate: 2.1 instead of 3.2 Gauss-Newton steps per sample at
+        // 1 px on the paper rig).
+        const double* pj = p + 2 * N_ * j;
         Vec3d x;
-        const int st = triangulatePointWith(*model, weights, triSettings_, p + 2 * N_ * j, x, 0, sample.problem());
-        if (st != STATUS_OK)
-            return st;
+        if (!(linear && start->triangulate(*model, j, pj, x, sample.problem())))
+        {
+            const int st = triangulatePointWith(*model, weights, triSettings_, pj, x, 0, sample.problem());
+            if (st != STATUS_OK)
+                return st;
+        }
         y[3 * j] = x[0];
         y[3 * j + 1] = x[1];
         y[3 * j + 2] = x[2];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "opencv2/stereo_uncertainty/propagation.hpp"
+#include "backprojection_domain.hpp"
 #include "in_place_params.hpp"
 #include "triangulation_solver.hpp"
 
@@ -83,12 +84,15 @@ public:
     const Mat& whitener() const { return whiten_; }      //!< W of the triangulator's Sigma_p (its cost's weights)
 
     class CalibrationSample;
+    class LinearStart;
 
     /** The algorithm T on stacked image points p (2NM values) with the active calibration entries kActive
     (the others at k-bar + bias), as Triangulator::triangulatePoint() without a guess; y receives 3M values. `sample` is the
     calling thread's model for drawn calibrations (unused without calibration error). Returns a #Status (an
-    invalid drawn calibration gives STATUS_INVALID_CALIBRATION). */
-    int evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample) const;
+    invalid drawn calibration gives STATUS_INVALID_CALIBRATION). With `start`, each point's solve starts at its linear
+    prediction where that applies (LinearStart): the same optimum and status. */
+    int evaluate(const double* p, const double* kActive, double* y, CalibrationSample& sample,
+                 const LinearStart* start = 0) const;
 
 private:
     Ptr<Triangulator> tri_;
@@ -126,6 +130,29 @@ private:
     InPlaceParams* inPlace_ = 0;  // model_ as an InPlaceParams (null for other models)
     std::vector<double> k_;
     TriangulationProblem problem_;
+};
+
+/** Monte Carlo's start of T for samples of the image points only (no calibration drawn, no bias, the fixed-size
+solver, the reprojection cost): point j's solve from x_j + A_j (p_j - p-bar_j), its nominal estimate moved by the
+linearization's dx^/dp, instead of the midpoint of its back-projected rays. That start is within O(|p - p-bar|^2)
+of the optimum (the midpoint: O(|p - p-bar|)), so the two Gauss-Newton evaluations T takes end at the same optimum
+(to the solver's tolerance, ~1e-12 relative), and the back-projections, ~a quarter of T's work, are skipped where
+the model says they certainly succeed (BackprojectionDomain) - T's other checks are repeated at the result. A
+sample outside that, or whose solve from the linear start does not end clearly at an optimum with a small cost,
+runs T as it is. Empty (T everywhere) when it does not apply. */
+class PointSetProblem::LinearStart
+{
+public:
+    //! Empty when !enabled or where it does not apply.
+    LinearStart(const PointSetProblem& problem, bool enabled);
+    bool empty() const { return !domain_; }
+    //! T of point j from its linear start: true with x and status ok where that is T's result, else false (run T).
+    bool triangulate(const ImageFormationModel& model, int j, const double* p, Vec3d& x, TriangulationProblem& tp) const;
+
+private:
+    const PointSetProblem& prob_;
+    const BackprojectionDomain* domain_ = 0;
+    Mat A_;  // 3M x 2NM, block diagonal: dx^/dp at the nominal estimates
 };
 
 /** The Monte Carlo seed of row `row` of ErrorPropagator::propagateBatch(): `seed` itself for row 0, otherwise a

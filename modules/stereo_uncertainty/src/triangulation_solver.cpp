@@ -266,6 +266,32 @@ int triangulatePointWith(const ImageFormationModel& model, const CostWeights& we
     return STATUS_OK;
 }
 
+bool triangulateFromStart(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
+                          const double* imagePoints, const Vec3d& x0, double maxCost, double maxMove,
+                          Vec3d& worldPoint, TriangulationProblem& problem)
+{
+    CV_DbgAssert(weights.cost == COST_REPROJECTION && params.solver == SOLVER_FIXED_SIZE);
+    if (problem.init(model, weights, imagePoints, false, false) != STATUS_OK)
+        return false;
+    const double scale = 1.0 + norm(x0);
+    Vec3d x, step;
+    NormalEquations eq;
+    if (minimizeTriangulationCost(problem, x0, scale, params.maxIterations, params.tolerance, x, eq) != STATUS_OK ||
+        !solveCholesky3(eq.A, eq.g, step) || !(norm(step, NORM_INF) <= kAcceptStep * scale) || !(eq.cost <= maxCost) ||
+        !(norm(x - x0, NORM_INF) <= maxMove * scale))
+        return false;
+    // acceptOptimum()'s front test without the rays: each view images x (camera-frame depth > 0, inside the fold
+    // radius); with the cost bounded, x lies along each observed ray, so v . (x - c) > 0 as well.
+    for (int i = 0; i < model.numViews(); ++i)
+    {
+        Vec2d q;
+        if (model.projectPoint(i, x, q) != STATUS_OK)
+            return false;
+    }
+    worldPoint = x;
+    return true;
+}
+
 }  // namespace detail
 }  // namespace stereo_uncertainty
 }  // namespace cv

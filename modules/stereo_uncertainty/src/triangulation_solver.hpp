@@ -58,6 +58,14 @@ int triangulatePointWith(const ImageFormationModel& model, const CostWeights& we
                          const double* imagePoints, Vec3d& worldPoint, const Vec3d* initialGuess,
                          TriangulationProblem& problem);
 
+/** The fixed-size solve of the reprojection cost from x0 without back-projecting the image points
+(PointSetProblem::LinearStart): true, with the optimum in worldPoint, only when the solve ends where T's would
+(its acceptance step test) with a whitened cost of at most maxCost and every view projects the result (in front
+of it, inside its fold radius); false says nothing (the caller runs T). */
+bool triangulateFromStart(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
+                          const double* imagePoints, const Vec3d& x0, double maxCost, double maxMove,
+                          Vec3d& worldPoint, TriangulationProblem& problem);
+
 /** What the module's Triangulator::create() computed once from its Sigma_p: Sigma_p itself, its whitener W
 (whitener()) and its square root (squareRoot()). All null for another implementation of Triangulator. */
 struct TriangulatorInternals

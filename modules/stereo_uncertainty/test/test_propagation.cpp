@@ -1106,6 +1106,80 @@ TEST(StereoUncertainty_Propagation, illConditionedNormalMatrixIsRefused)
     }
 }
 
+// MonteCarloPropagator::Params::linearStart: the same draws, solved from their linear prediction with the
+// back-projections skipped where the model knows they succeed, are T's samples: the same failures, each estimate
+// within 4e-12 (1 + |x|) of triangulatePoint()'s (each solve stops on a step of 1e-12 (1 + |x|), the triangulator's
+// default criteria, so two solves of the same cost from different starts end a few such steps apart; 1.6e-12 and
+// 2.8e-12 (1 + |x|) at worst were seen here, ~3e-9 mm at 2 m, against sigma_z ~ 3 mm). Cases: the paper rig
+// at the centre and, at 5 px, at the edge of its field; a barrel rig (k1 = -0.5, the radial distortion folds at
+// r_d = 0.544) at r_d ~ 0.50 in view 1 with 20 px, where samples fall beyond the fold (T fails them), others
+// outside the region the model vouches for or beyond the linear regime (T solves them: there T's outcome depends
+// on its start, so only a few samples take the linear start); two points at once; and stereo_calib's rational rig,
+// where it does not apply (bit for bit the same). On the paper rig most samples differ from T's in their last
+// bits: the linear start was taken.
+TEST(StereoUncertainty_Propagation, monteCarloLinearStartGivesTsSamplesAndFailures)
+{
+    const Ptr<ImageFormationModel> rig = builtinModel("paper-rig");
+    const Matx33d A(1000, 0, 800, 0, 1000, 600, 0, 0, 1);
+    const Mat D = (Mat_<double>(1, 5) << -0.5, 0, 0, 0, 0);
+    const Ptr<ImageFormationModel> barrel = PinholeRigModel::create(A, D, A, D, Size(1600, 1200), Matx33d::eye(),
+                                                                    Vec3d(-100, 0, 0));
+    const Ptr<ImageFormationModel> stereoCalib = su_test::stereoCalibRig();
+    struct StartCase
+    {
+        const char* name;
+        Ptr<ImageFormationModel> model;
+        std::vector<Vec3d> X;
+        double sigma;
+        double taken;  // the share of samples that must differ in their last bits (0: none may)
+        bool fails;
+    };
+    const std::vector<StartCase> cases = {
+        {"paper rig, centre", rig, {Vec3d(0, 0, 2000)}, 1.0, 0.25, false},
+        {"paper rig, field edge", rig, {Vec3d(450, 300, 2000)}, 5.0, 0.25, false},
+        {"barrel rig near its fold", barrel, {Vec3d(618, 0, 1000)}, 20.0, 1e-4, true},
+        {"paper rig, two points", rig, {Vec3d(-100, 50, 1500), Vec3d(200, -80, 2500)}, 1.0, 0.25, false},
+        {"stereo_calib (rational)", stereoCalib, {Vec3d(2, 1, 30)}, 1.0, 0, false},
+    };
+    for (const StartCase& c : cases)
+    {
+        SCOPED_TRACE(c.name);
+        const Ptr<Triangulator> tri = Triangulator::create(c.model, Mat(1, 1, CV_64F, Scalar(c.sigma * c.sigma)));
+        const Mat p = imagePointsOf(*c.model, c.X);
+        MonteCarloPropagator::Params mp;
+        mp.numSamples = 20000;
+        mp.keepSamples = true;
+        const PointSetUncertainty fast = MonteCarloPropagator::create(mp)->propagatePoints(tri, p, InputErrors());
+        mp.linearStart = false;
+        const PointSetUncertainty t = MonteCarloPropagator::create(mp)->propagatePoints(tri, p, InputErrors());
+        ASSERT_EQ(STATUS_OK, fast.status);
+        ASSERT_EQ(STATUS_OK, t.status);
+        EXPECT_EQ(t.monteCarlo.numFailed, fast.monteCarlo.numFailed);
+        EXPECT_EQ(c.fails, t.monteCarlo.numFailed > 0) << t.monteCarlo.numFailed;
+        const Mat &Yf = fast.monteCarlo.samples, &Yt = t.monteCarlo.samples;
+        ASSERT_EQ(Yt.size(), Yf.size());
+        double worst = 0;  // of 1 + |x|, per point
+        int differ = 0;
+        for (int i = 0; i < Yt.rows; ++i)
+        {
+            bool same = true;
+            for (int a = 0; a < Yt.cols; ++a)
+            {
+                const int j = a / 3;
+                const double size = 1 + cv::norm(Vec3d(Yt.ptr<double>(i) + 3 * j));
+                worst = std::max(worst, std::abs(Yf.at<double>(i, a) - Yt.at<double>(i, a)) / size);
+                same = same && Yf.at<double>(i, a) == Yt.at<double>(i, a);
+            }
+            differ += !same;
+        }
+        EXPECT_LE(worst, 4e-12);
+        if (c.taken > 0)
+            EXPECT_GT(differ, c.taken * Yt.rows);
+        else
+            EXPECT_EQ(0, differ);
+    }
+}
+
 TEST(StereoUncertainty_Propagation, stereoFreeFunctionMatchesThePropagator)
 {
     const Ptr<PinholeRigModel> rig = builtinModel("paper-rig").dynamicCast<PinholeRigModel>();

@@ -331,7 +331,8 @@ public:
 /** @brief Monte Carlo simulation: the reference method.
 
 Draws p ~ N(p-bar + E[p - p-bar], Sigma_p) and k ~ N(k-bar + E[k - k-bar], Sigma_k), triangulates each draw
-with the same algorithm T (Triangulator::triangulatePoint(), from the midpoint of each draw's rays), and reports the sample mean, bias and
+with the same algorithm T (Triangulator::triangulatePoint(); by default its solve starts at each draw's linear
+prediction, the same optimum: Params::linearStart), and reports the sample mean, bias and
 covariance plus MonteCarloStatistics. Samples whose triangulation fails are counted in numFailed.
 
 **Determinism.** Samples are drawn in blocks of 1024 with one cv::RNG per block, seeded from Params::seed and
@@ -352,7 +353,7 @@ public:
     {
         //! The defaults below (fixed mode, 10^5 samples).
         CV_WRAP Params() : numSamples(100000), seed(20181206), probability(0.9545), keepSamples(false), tolerance(0),
-                           batchSize(10000), maxSamples(10000000) {}
+                           batchSize(10000), maxSamples(10000000), linearStart(true) {}
         CV_PROP_RW int numSamples;      //!< samples in the fixed mode, >= 2. Default 10^5 (the paper's).
         CV_PROP_RW int seed;            //!< random seed. Default 20181206. int: OpenCV 4.6's cv2 cannot set int64
         /** P of the percentile intervals of MonteCarloStatistics, in (0, 1). Default 0.9545 (2 sigma). A
@@ -367,6 +368,14 @@ public:
         CV_PROP_RW double tolerance;
         CV_PROP_RW int batchSize;   //!< adaptive mode: samples per batch, >= 100. Default 10^4 (GUM S1 7.9.2).
         CV_PROP_RW int maxSamples;  //!< adaptive mode: upper bound of the samples drawn. Default 10^7.
+        /** Samples of the image points alone (no calibration error, the fixed-size solver, the reprojection cost):
+        start each sample's solve at its linear prediction x-bar + (dx^/dp)(p - p-bar) instead of the midpoint of
+        its back-projected rays, and skip the back-projections where the model knows they succeed (the pinhole
+        rig's views with only k1 k2 k3). The same optimum to the solver's tolerance (~1e-12 relative) and the
+        same status, in about three quarters of the time; a sample that does not end clearly at an optimum is
+        solved as Triangulator::triangulatePoint() solves it. false: every sample exactly as triangulatePoint().
+        Default true. */
+        CV_PROP_RW bool linearStart;
     };
     //! @throws cv::Exception StsOutOfRange for numSamples < 2, probability outside (0, 1), tolerance < 0, ...
     CV_WRAP static Ptr<MonteCarloPropagator> create(const MonteCarloPropagator::Params& params = MonteCarloPropagator::Params());

@@ -957,6 +957,14 @@ public:
         return rd2 < limit * limit;  // false for a NaN
     }
 
+    //! normalizedPoint()'s depth and fold tests, the latter as x^2 + y^2 < r*^2 z^2 (no division).
+    bool imagesPoint(int view, const Vec3d& X) const CV_OVERRIDE
+    {
+        const View& V = viewAt(view);
+        const Vec3d xc = V.R * X + V.p.t;
+        return xc[2] > 0 && xc[0] * xc[0] + xc[1] * xc[1] < V.foldR2 * (xc[2] * xc[2]);
+    }
+
     int backprojectPoint(int view, const Vec2d& imagePoint, Ray& ray, Matx<double, 6, 2>* dImage,
                          double* dParams) const CV_OVERRIDE
     {

@@ -261,7 +261,7 @@ bool PointSetProblem::LinearStart::triangulate(const ImageFormationModel& model,
             acc += row[c] * (p[c] - pBar[c]);
         x0[a] = acc;
     }
-    return triangulateFromStart(model, CostWeights(prob_.cost_, prob_.whiten_, prob_.diagonalWhitener_),
+    return triangulateFromStart(model, *domain_, CostWeights(prob_.cost_, prob_.whiten_, prob_.diagonalWhitener_),
                                 prob_.triSettings_, p, x0, kLinearStartMaxCost, kLinearStartMaxMove, x, tp);
 }
 

@@ -266,9 +266,10 @@ int triangulatePointWith(const ImageFormationModel& model, const CostWeights& we
     return STATUS_OK;
 }
 
-bool triangulateFromStart(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
-                          const double* imagePoints, const Vec3d& x0, double maxCost, double maxMove,
-                          Vec3d& worldPoint, TriangulationProblem& problem)
+bool triangulateFromStart(const ImageFormationModel& model, const BackprojectionDomain& domain,
+                          const CostWeights& weights, const SolverSettings& params, const double* imagePoints,
+                          const Vec3d& x0, double maxCost, double maxMove, Vec3d& worldPoint,
+                          TriangulationProblem& problem)
 {
     CV_DbgAssert(weights.cost == COST_REPROJECTION && params.solver == SOLVER_FIXED_SIZE);
     if (problem.init(model, weights, imagePoints, false, false) != STATUS_OK)
@@ -283,11 +284,8 @@ bool triangulateFromStart(const ImageFormationModel& model, const CostWeights& w
     // acceptOptimum()'s front test without the rays: each view images x (camera-frame depth > 0, inside the fold
     // radius); with the cost bounded, x lies along each observed ray, so v . (x - c) > 0 as well.
     for (int i = 0; i < model.numViews(); ++i)
-    {
-        Vec2d q;
-        if (model.projectPoint(i, x, q) != STATUS_OK)
+        if (!domain.imagesPoint(i, x))
             return false;
-    }
     worldPoint = x;
     return true;
 }

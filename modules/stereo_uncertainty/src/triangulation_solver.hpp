@@ -17,6 +17,7 @@
 #ifndef OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
 #define OPENCV_STEREO_UNCERTAINTY_TRIANGULATION_SOLVER_HPP
 
+#include "backprojection_domain.hpp"
 #include "projection_hessian.hpp"
 #include "triangulation_problem.hpp"
 
@@ -60,11 +61,13 @@ int triangulatePointWith(const ImageFormationModel& model, const CostWeights& we
 
 /** The fixed-size solve of the reprojection cost from x0 without back-projecting the image points
 (PointSetProblem::LinearStart): true, with the optimum in worldPoint, only when the solve ends where T's would
-(its acceptance step test) with a whitened cost of at most maxCost and every view projects the result (in front
-of it, inside its fold radius); false says nothing (the caller runs T). */
-bool triangulateFromStart(const ImageFormationModel& model, const CostWeights& weights, const SolverSettings& params,
-                          const double* imagePoints, const Vec3d& x0, double maxCost, double maxMove,
-                          Vec3d& worldPoint, TriangulationProblem& problem);
+(its acceptance step test) with a whitened cost of at most maxCost, within maxMove (1 + |x0|) of x0, and every
+view images the result (domain.imagesPoint(): in front of it, inside its fold radius); false says nothing (the
+caller runs T). */
+bool triangulateFromStart(const ImageFormationModel& model, const BackprojectionDomain& domain,
+                          const CostWeights& weights, const SolverSettings& params, const double* imagePoints,
+                          const Vec3d& x0, double maxCost, double maxMove, Vec3d& worldPoint,
+                          TriangulationProblem& problem);
 
 /** What the module's Triangulator::create() computed once from its Sigma_p: Sigma_p itself, its whitener W
 (whitener()) and its square root (squareRoot()). All null for another implementation of Triangulator. */

@@ -53,10 +53,66 @@ double quantileStdErr(const std::vector<double>& v, double q)
     return 0.5 * (quantileSorted(v, q + s) - quantileSorted(v, q - s));
 }
 
+/** The order statistics of ranks a .. b of each cluster into v[a .. b], sorted, when a pre-estimate brackets them
+(Floyd and Rivest's selection): from a spread subsample of m values, sorted, bounds L <= H whose ranks in v are
+about a - delta and b + delta (delta: 4 binomial standard deviations of a subsample rank, in v's ranks); one pass
+counts the values below L and gathers those in [L, H], and where that count is at most a and the gathered values
+reach past b, the cluster's ranks are exactly those of the gathered values, selected and sorted among a few
+thousand values instead of all n. False (v unchanged) when a cluster is not bracketed: a skewed or clustered
+sample; the caller selects in v itself. The branches of the pass are predictable (most values lie outside the
+band), where std::nth_element's over all n are not: it was the slowest part of the statistics. */
+static bool selectClustersInBands(std::vector<double>& v, const std::vector<std::pair<size_t, size_t>>& clusters)
+{
+    const size_t n = v.size(), m = 2048;
+    std::vector<double> sub(m);
+    for (size_t i = 0; i < m; ++i)
+        sub[i] = v[i * n / m];
+    std::sort(sub.begin(), sub.end());
+    std::vector<std::vector<double>> bands(clusters.size());
+    std::vector<size_t> below(clusters.size());
+    for (size_t c = 0; c < clusters.size(); ++c)
+    {
+        const size_t a = clusters[c].first, b = clusters[c].second;
+        const double qa = (double)a / n, qb = (double)b / n;
+        const double da = 4 * std::sqrt(m * qa * (1 - qa)) + 2, db = 4 * std::sqrt(m * qb * (1 - qb)) + 2;
+        const double ia = std::floor(qa * m - da), ib = std::ceil(qb * m + db);
+        const double L = ia < 0 ? -std::numeric_limits<double>::infinity() : sub[(size_t)ia];
+        const double H = ib >= m ? std::numeric_limits<double>::infinity() : sub[(size_t)ib];
+        std::vector<double>& band = bands[c];
+        band.reserve((size_t)((ib - ia + 2) * n / m) + 64);
+        size_t cnt = 0;
+        for (const double x : v)
+        {
+            if (x < L)
+                ++cnt;
+            else if (x <= H)
+                band.push_back(x);
+        }
+        if (!(cnt <= a && cnt + band.size() > b))
+            return false;
+        below[c] = cnt;
+    }
+    for (size_t c = 0; c < clusters.size(); ++c)
+    {
+        std::vector<double>& band = bands[c];
+        const size_t a = clusters[c].first - below[c], b = clusters[c].second - below[c];
+        std::nth_element(band.begin(), band.begin() + a, band.end());
+        if (b > a)
+        {
+            std::nth_element(band.begin() + a + 1, band.begin() + b, band.end());
+            std::sort(band.begin() + a + 1, band.begin() + b);
+        }
+        std::copy(band.begin() + a, band.begin() + b + 1, v.begin() + clusters[c].first);
+    }
+    return true;
+}
+
 /** Reorders v so that every order statistic quantileSorted() reads for the central-interval quantiles
 (1 -+ P) / 2 and quantileStdErr() reads around them is in its sorted place: the same values as after a full
 sort, by selection (std::nth_element) of each cluster of ranks and a sort of the few values inside it,
-about 4n comparisons instead of n log2 n (four sorts of 10^5 values were a sixth of a Monte Carlo run). */
+about 4n comparisons instead of n log2 n (four sorts of 10^5 values were a sixth of a Monte Carlo run); from
+8192 values on, in bands that a subsample brackets (selectClustersInBands()), where v's other entries are then
+left unspecified (v is no longer a permutation of the values: the callers read those ranks only). */
 static void selectCentralQuantiles(std::vector<double>& v, double probability)
 {
     const size_t n = v.size();
@@ -75,26 +131,32 @@ static void selectCentralQuantiles(std::vector<double>& v, double probability)
         }
     }
     std::sort(ranks.begin(), ranks.end());
-    size_t done = 0;  // v[0, done) holds its final values
+    // Clusters: ranks a .. b with no gap wider than the values a sort of the range would cost to select (at most
+    // n / 16: for a few thousand samples the two tails are 0.95 n apart, cheaper to select apart); disjoint.
+    std::vector<std::pair<size_t, size_t>> clusters;
     for (size_t i = 0; i < ranks.size();)
     {
-        // A cluster: ranks a .. b with no gap wider than the values a sort of the range would cost to select
-        // (at most n / 16: for a few thousand samples the two tails are 0.95 n apart, cheaper to select apart).
         size_t j = i;
         while (j + 1 < ranks.size() && ranks[j + 1] - ranks[j] <= std::min<size_t>(4096, n / 16))
             ++j;
-        const size_t a = std::max(ranks[i], done), b = ranks[j];
-        if (a <= b)
-        {
-            std::nth_element(v.begin() + done, v.begin() + a, v.end());
-            if (b > a)
-            {
-                std::nth_element(v.begin() + a + 1, v.begin() + b, v.end());
-                std::sort(v.begin() + a + 1, v.begin() + b);
-            }
-            done = b + 1;
-        }
+        const size_t a = clusters.empty() ? ranks[i] : std::max(ranks[i], clusters.back().second + 1);
+        if (a <= ranks[j])
+            clusters.emplace_back(a, ranks[j]);
         i = j + 1;
+    }
+    if (n >= 8192 && selectClustersInBands(v, clusters))
+        return;
+    size_t done = 0;  // v[0, done) holds its final values
+    for (const auto& cl : clusters)
+    {
+        const size_t a = cl.first, b = cl.second;
+        std::nth_element(v.begin() + done, v.begin() + a, v.end());
+        if (b > a)
+        {
+            std::nth_element(v.begin() + a + 1, v.begin() + b, v.end());
+            std::sort(v.begin() + a + 1, v.begin() + b);
+        }
+        done = b + 1;
     }
 }
 

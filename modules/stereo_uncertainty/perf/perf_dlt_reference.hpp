@@ -40,7 +40,9 @@ inline Mat noisyImagePoints(const ImageFormationModel& model, const Vec3d& lo, c
     Mat P(count, n2, CV_64F);
     for (int i = 0; i < count;)
     {
-        const Vec3d X(rng.uniform(lo[0], hi[0]), rng.uniform(lo[1], hi[1]), rng.uniform(lo[2], hi[2]));
+        // In sequence (last first, the order g++ evaluated the former arguments in): the same with any compiler.
+        const double z = rng.uniform(lo[2], hi[2]), y = rng.uniform(lo[1], hi[1]), x = rng.uniform(lo[0], hi[0]);
+        const Vec3d X(x, y, z);
         bool seen = true;
         for (int v = 0; v < model.numViews() && seen; ++v)
         {

@@ -21,21 +21,26 @@ Ptr<Triangulator> triangulator(const Ptr<ImageFormationModel>& model, int cost, 
     return Triangulator::create(model, Mat(1, 1, CV_64F, Scalar(sigma * sigma)), params);
 }
 
-//! One point per iteration, cycling through P.
+/** One point per iteration, cycling through P. The counter `failed` is the number of points of P that failed,
+each counted once (of the points visited: all of P once the iterations reach P.rows). A count over the
+iterations scaled with the passes through P, i.e. with the solver's speed: the one endoscope point that fails
+with either solver (STATUS_WRONG_CHANNEL: its noise moves it across the sensor halves) showed as failed=55 for
+the fixed-size solver and failed=3 for cv::LMSolver. */
 void runPointByPoint(benchmark::State& state, const Triangulator& tri, const Mat& P)
 {
     setNumThreads(1);
     DltReference dlt;
-    int i = 0, failed = 0;
+    std::vector<unsigned char> failedAt(P.rows, 0);
+    int i = 0;
     for (auto _ : state)
     {
         Vec3d x;
-        failed += tri.triangulatePoint(P.ptr<double>(i), x) != STATUS_OK;
+        failedAt[i] |= tri.triangulatePoint(P.ptr<double>(i), x) != STATUS_OK;
         benchmark::DoNotOptimize(x);
         i = i + 1 < P.rows ? i + 1 : 0;
     }
     dlt.report(state, state.iterations());
-    state.counters["failed"] = failed;
+    state.counters["failed"] = (double)std::count(failedAt.begin(), failedAt.end(), 1);
     state.SetLabel(tri.getParams().solver == SOLVER_FIXED_SIZE ? "fixed-size" : "cv::LMSolver");
     setNumThreads(-1);
 }

@@ -122,6 +122,11 @@ TEST(StereoUncertainty_TriangulationSolver, solversAgreeOnPaperEndoscope)
     const Ptr<ImageFormationModel> endoscope = builtinModel("paper-endoscope");
     const Mat P = noisyImagePoints(*endoscope, Vec3d(-5, -5, 10), Vec3d(5, 5, 40), 0.3, 500, 13);
     expectSolversAgree(endoscope, COST_RAY_DISTANCE, P, 0.3);
+    // The 2*10^4 points of perf_triangulation's prismRayDistance benchmark (su_perf::noisyImagePoints, seed 2019),
+    // whose failure counts over the iterations (55 fixed-size, 3 cv::LMSolver) looked like a difference of the
+    // solvers: both fail the same single point (STATUS_WRONG_CHANNEL) and agree everywhere else.
+    const Mat perfP = noisyImagePoints(*endoscope, Vec3d(-5, -5, 10), Vec3d(5, 5, 40), 0.3, 20000, 2019);
+    expectSolversAgree(endoscope, COST_RAY_DISTANCE, perfP, 0.3);
 }
 
 TEST(StereoUncertainty_TriangulationSolver, overshootBehindViewIsRejected)

@@ -243,6 +243,22 @@ String yamlStructureProblem(const String& text, int firstLine)
     return String();
 }
 
+/** OpenCV 4.6's XML parser dereferences a null pointer (a crash, not an exception) when an attribute's '=' is
+followed by nothing but white space up to the end of the text (`<?xml version=`, `<M1 type_id=`): the end of
+the file as it reads it, which a NUL byte can bring forward (it reads line by line, a NUL ends a line's text).
+cv::FileStorage writes neither, so an XML text with either is refused before it reaches the parser: returns why,
+or an empty string. */
+String xmlStructureProblem(const String& text)
+{
+    if (text.find('\0') != String::npos)
+        return "the file contains a NUL byte";
+    const size_t last = text.find_last_not_of(" \t\r\n\v\f");
+    if (last != String::npos && text[last] == '=')
+        return format("line %d: the file ends after an attribute's '=', inside a tag",
+                      1 + (int)std::count(text.begin(), text.begin() + (std::ptrdiff_t)last, '\n'));
+    return String();
+}
+
 /** One opened calibration file. Errors name the file as the user wrote it. */
 class InputFile
 {
@@ -269,6 +285,12 @@ public:
                     text.substr(from), 1 + (int)std::count(text.begin(), text.begin() + (std::ptrdiff_t)from, '\n'));
                 if (!problem.empty())
                     fileError(Error::StsParseError, file, "not a YAML file cv::FileStorage can read: " + problem);
+            }
+            else if (first != String::npos && text[first] == '<')
+            {
+                const String problem = xmlStructureProblem(text);
+                if (!problem.empty())
+                    fileError(Error::StsParseError, file, "not an XML file cv::FileStorage can read: " + problem);
             }
             const int memoryYaml = FileStorage::READ | FileStorage::MEMORY | FileStorage::FORMAT_YAML;
             const bool opened = start != String::npos ? fs_.open("%YAML:1.0\n" + text.substr(start), memoryYaml)

@@ -782,6 +782,22 @@ TEST(StereoUncertainty_IO, notXmlYamlOrJson)
                            {file + ": not a valid XML, YAML or JSON file"}));
 }
 
+/** Each text of `cases` written to `file` is refused by readCalibration() (StsParseError naming the file, `what`
+and the case's reason) and by readParamCovariance() (the reason) before it reaches OpenCV's parser. */
+void expectRefusedBeforeTheParser(const std::string& file, const std::vector<std::pair<std::string, std::string>>& cases,
+                                  const std::string& what)
+{
+    for (const auto& c : cases)
+    {
+        std::ofstream(file, std::ios::binary) << c.first;
+        EXPECT_TRUE(throwsWith([&] { readCalibration(file); }, Error::StsParseError, {file + ": " + what, c.second}))
+            << c.second;
+        EXPECT_TRUE(throwsWith([&] { readParamCovariance(file, builtinModel("paper-rig")); }, Error::StsParseError,
+                               {c.second}))
+            << c.second;
+    }
+}
+
 TEST(StereoUncertainty_IO, yamlThatHangsOpenCvsParserIsRefused)
 {
     // OpenCV 4.6's YAML parser loops forever when a document ends early and a '-' that does not begin "---"
@@ -798,16 +814,7 @@ TEST(StereoUncertainty_IO, yamlThatHangsOpenCvsParserIsRefused)
         {std::string("a: 1\n\0  b: 2\n-x--\nr\n", 19), "a NUL byte"},
         {"%YAML:1.0\na: 1\n---\nb: 2\n", "line 3: a second YAML document"},
     };
-    for (const auto& c : cases)
-    {
-        std::ofstream(file, std::ios::binary) << c.first;
-        EXPECT_TRUE(throwsWith([&] { readCalibration(file); }, Error::StsParseError,
-                               {file + ": not a YAML file cv::FileStorage can read", c.second}))
-            << c.second;
-        EXPECT_TRUE(throwsWith([&] { readParamCovariance(file, builtinModel("paper-rig")); }, Error::StsParseError,
-                               {c.second}))
-            << c.second;
-    }
+    expectRefusedBeforeTheParser(file, cases, "not a YAML file cv::FileStorage can read");
     // What cv::FileStorage writes and what people add by hand still reads: a comment after "---", an explicit
     // end of the document, Windows line ends.
     const std::string in = dir.file("intrinsics.yml"), ex = dir.file("extrinsics.yml");
@@ -818,6 +825,29 @@ TEST(StereoUncertainty_IO, yamlThatHangsOpenCvsParserIsRefused)
     edited.replace(edited.find("---"), 3, "--- # the paper's rig\r");
     std::ofstream(in, std::ios::binary) << edited << "...\r\n";
     EXPECT_TRUE(sameModel(readModel(in + "," + ex), builtinModel("paper-rig"), false));
+}
+
+TEST(StereoUncertainty_IO, xmlThatCrashesOpenCvsParserIsRefused)
+{
+    // OpenCV 4.6's XML parser dereferences a null pointer when an attribute's '=' is followed only by white space to
+    // the end of the text, or to a NUL byte that ends its line (the first found by test/fuzz.sh from the XML seeds:
+    // fuzz/regressions/calibration/xml_attribute_equals_at_end_of_file). Each is refused before the parser, naming
+    // the line; each crashed the reader before the check.
+    TempDir dir;
+    const std::string file = dir.file("crash.xml");
+    const std::string head = "<?xml version=\"1.0\"?>\n<opencv_storage>\n<M1 type_id=";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"<?xml version=", "line 1: the file ends after an attribute's '='"},
+        {head, "line 3: the file ends after an attribute's '='"},
+        {head + " \t\r\n\n", "line 3: the file ends after an attribute's '='"},
+        {head + std::string("\n\0\n", 3), "a NUL byte"},
+    };
+    expectRefusedBeforeTheParser(file, cases, "not an XML file cv::FileStorage can read");
+    // What cv::FileStorage writes still reads.
+    const std::string xml = dir.file("rig.xml");
+    const Calibration yml = readCalibration(su_test::dataPath("paper_rig.yml"));
+    writeCalibration(xml, yml);
+    EXPECT_TRUE(sameModel(readCalibration(xml).model, yml.model, false));
 }
 
 /** Writes `text` gzip-compressed, as cv::FileStorage writes a "*.gz" file. */
